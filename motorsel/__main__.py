@@ -1,0 +1,3 @@
+from motorsel.cli import main
+
+main()

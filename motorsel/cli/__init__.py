@@ -1,0 +1,46 @@
+"""The ``motorsel`` command line: a thin layer over the library.
+
+Each command group lives in its own module and is joined here with ``add_typer``.  Heavy libraries
+(numpy, pandas, SQLAlchemy, matplotlib) are imported inside the commands, never at module level.
+"""
+
+from __future__ import annotations
+
+import typer
+
+from motorsel import __version__
+from motorsel.cli import paper
+
+app = typer.Typer(
+    name="motorsel",
+    help=(
+        "Pick the right electric motor and gear ratio for moving an inertial load a given distance in a "
+        "given time (Meier & Raider, IBM J. Res. Develop. 1976).\n\n"
+        "Example: motorsel paper table1"
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode="rich",
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"motorsel {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Show the version."),
+) -> None:
+    """motorsel: motor and gear-ratio selection for point-to-point moves."""
+
+
+app.add_typer(paper.app, name="paper")
+
+
+def main() -> None:
+    """Console-script entry point."""
+    app()
