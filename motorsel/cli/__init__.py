@@ -9,7 +9,7 @@ from __future__ import annotations
 import typer
 
 from motorsel import __version__
-from motorsel.cli import paper
+from motorsel.cli import catalog, db, importcmd, paper, rank
 
 app = typer.Typer(
     name="motorsel",
@@ -33,11 +33,17 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(
-    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Show the version."),
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Show the version and exit."
+    ),
 ) -> None:
     """motorsel: motor and gear-ratio selection for point-to-point moves."""
 
 
+app.command("rank")(rank.rank_command)
+app.command("import")(importcmd.import_command)
+app.add_typer(catalog.app, name="catalog")
+app.add_typer(db.app, name="db")
 app.add_typer(paper.app, name="paper")
 
 

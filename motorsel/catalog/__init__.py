@@ -1,0 +1,1 @@
+"""The motor and gearhead catalogue: vendor CSV import, SQL storage, and loading into engine arrays."""

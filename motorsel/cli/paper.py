@@ -1,0 +1,7 @@
+"""`motorsel paper` commands (work in progress)."""
+
+from __future__ import annotations
+
+import typer
+
+app = typer.Typer(help="motorsel paper commands.", no_args_is_help=True)

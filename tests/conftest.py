@@ -1,0 +1,28 @@
+"""Shared test fixtures.
+
+Every test runs with its own data directory and default database, so nothing touches the user's real
+``motorsel`` data directory.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+SHARED = REPO.parent / "shared"
+
+
+@pytest.fixture(autouse=True)
+def _isolated_data_dir(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch) -> None:
+    home = tmp_path_factory.mktemp("home")
+    monkeypatch.setenv("XDG_DATA_HOME", str(home / "data"))
+    monkeypatch.setenv("MOTORSEL_DATA_DIR", str(home / "motorsel"))
+    monkeypatch.delenv("MOTORSEL_DB", raising=False)
+
+
+def postgres_url() -> str | None:
+    """URL of the test PostgreSQL server (``MOTORSEL_TEST_PG_URL``), or None."""
+    return os.environ.get("MOTORSEL_TEST_PG_URL") or None
