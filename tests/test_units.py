@@ -1,0 +1,198 @@
+"""Vendor unit spellings against hand-checked SI factors.
+
+Reference factors come from the exact definitions, not from pint: 1 in = 0.0254 m, 1 lb = 0.45359237 kg,
+g_n = 9.80665 m/s², 1 ozf = lb/16 * g_n, 1 rev = 2 pi rad, 1 min = 60 s, 0 °C = 273.15 K.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import pytest
+
+from motorsel.errors import UnitError
+from motorsel.units import DIMENSIONS, SI_UNITS, normalise_unit_text, parse_quantity, parse_unit, to_si_factor
+
+INCH = 0.0254
+OZF = 0.45359237 / 16 * 9.80665  # N
+LBF = 0.45359237 * 9.80665  # N
+OZ_IN = OZF * INCH  # = 7.061552e-3 N m
+RPM = 2 * math.pi / 60
+
+CASES = [
+    # torque
+    ("mNm", "torque", 1e-3),
+    ("Nm", "torque", 1.0),
+    ("N·m", "torque", 1.0),
+    ("N*m", "torque", 1.0),
+    ("N m", "torque", 1.0),
+    ("oz-in", "torque", OZ_IN),
+    ("oz·in", "torque", OZ_IN),
+    ("ozin", "torque", OZ_IN),
+    ("in-lb", "torque", LBF * INCH),
+    ("lbf-in", "torque", LBF * INCH),
+    # inertia
+    ("gcm²", "inertia", 1e-7),
+    ("gcm2", "inertia", 1e-7),
+    ("g·cm²", "inertia", 1e-7),
+    ("kg·cm²", "inertia", 1e-4),
+    ("kgcm²", "inertia", 1e-4),
+    ("kgm²", "inertia", 1.0),
+    ("kg·m²", "inertia", 1.0),
+    ("oz-in-s²", "inertia", OZ_IN),
+    ("oz-in-sec²", "inertia", OZ_IN),
+    # speed
+    ("rpm", "angular_velocity", RPM),
+    ("RPM", "angular_velocity", RPM),
+    ("min-1", "angular_velocity", RPM),
+    ("min -1", "angular_velocity", RPM),
+    ("min⁻¹", "angular_velocity", RPM),
+    ("1/min", "angular_velocity", RPM),
+    ("rad/s", "angular_velocity", 1.0),
+    # electrical
+    ("\u03a9", "resistance", 1.0),
+    ("\u2126", "resistance", 1.0),
+    ("ohm", "resistance", 1.0),
+    ("ohms", "resistance", 1.0),
+    ("m\u2126", "resistance", 1e-3),
+    ("m\u03a9", "resistance", 1e-3),
+    ("mH", "inductance", 1e-3),
+    ("\u00b5H", "inductance", 1e-6),
+    ("\u03bcH", "inductance", 1e-6),
+    ("mA", "current", 1e-3),
+    ("A", "current", 1.0),
+    ("V", "voltage", 1.0),
+    ("Volt", "voltage", 1.0),
+    ("K/W", "thermal_resistance", 1.0),
+    ("g", "mass", 1e-3),
+    ("kg", "mass", 1.0),
+    ("ms", "time", 1e-3),
+    ("s", "time", 1.0),
+    ("%", "dimensionless", 0.01),
+    # combinations
+    ("mNm/A", "torque_constant", 1e-3),
+    ("N·m/A", "torque_constant", 1.0),
+    ("rpm/V", "speed_constant", RPM),
+    ("min -1 /V", "speed_constant", RPM),
+    ("rpm/mNm", "speed_torque_gradient", RPM / 1e-3),
+    ("min -1 /mNm", "speed_torque_gradient", RPM / 1e-3),
+    ("mV/min -1", "torque_constant", 1e-3 / RPM),
+    ("oz-in/A", "torque_constant", OZ_IN),
+    # angles and lengths (move files)
+    ("deg", "angle", math.pi / 180),
+    ("°", "angle", math.pi / 180),
+    ("rev", "angle", 2 * math.pi),
+    ("rad", "angle", 1.0),
+    ("mm", "length", 1e-3),
+    ("in", "length", INCH),
+]
+
+
+@pytest.mark.parametrize(("text", "dimension", "factor"), CASES, ids=[c[0] + "-" + c[1] for c in CASES])
+def test_spelling_has_hand_checked_factor(text: str, dimension: str, factor: float) -> None:
+    scale, offset = to_si_factor(text, dimension)
+    assert scale == pytest.approx(factor, rel=1e-12)
+    assert offset == 0.0
+
+
+def test_oz_in_factor_quoted() -> None:
+    assert to_si_factor("oz-in", "torque")[0] == pytest.approx(7.061552e-3, rel=1e-7)
+
+
+@pytest.mark.parametrize("text", ["°C", "degC", "℃"])
+def test_celsius_has_offset(text: str) -> None:
+    assert to_si_factor(text, "temperature") == pytest.approx((1.0, 273.15))
+    assert parse_quantity(f"+125 {text}", "temperature") == pytest.approx(398.15)
+
+
+def test_celsius_per_watt_is_a_temperature_difference() -> None:
+    assert to_si_factor("°C/W", "thermal_resistance") == (1.0, 0.0)
+
+
+def test_empty_unit_is_si() -> None:
+    assert to_si_factor("", "torque") == (1.0, 0.0)
+
+
+@pytest.mark.parametrize(
+    ("text", "dimension", "expected"),
+    [
+        ("1.2 kg*cm^2", "inertia", 1.2e-4),
+        ("90 deg", "angle", math.pi / 2),
+        ("0.25 rev", "angle", math.pi / 2),
+        ("3", "torque", 3.0),
+        (2.5, "mass", 2.5),
+        (7, "mass", 7.0),
+        ("-4.5e-3 N·m", "torque", -4.5e-3),
+        ("12 oz-in", "torque", 12 * OZ_IN),
+        ("3000 rpm", "angular_velocity", 3000 * RPM),
+        ("150 mm", "length", 0.15),
+    ],
+)
+def test_parse_quantity(text: str | float, dimension: str, expected: float) -> None:
+    assert parse_quantity(text, dimension) == pytest.approx(expected, rel=1e-12)
+
+
+def test_wrong_dimension_names_field_dimension_and_location() -> None:
+    with pytest.raises(UnitError) as err:
+        parse_unit("mNm", "inertia", where="maxon.csv line 1, column 'Rotor inertia [mNm]'")
+    assert str(err.value) == (
+        "maxon.csv line 1, column 'Rotor inertia [mNm]': unit 'mNm' is of the wrong dimension "
+        "([mass] * [length] ** 2 / [time] ** 2); expected a unit of inertia such as kg·m², gcm², oz-in-s²"
+    )
+
+
+def test_unknown_unit() -> None:
+    with pytest.raises(UnitError) as err:
+        to_si_factor("blorp", "angular_velocity", where="x.csv line 1")
+    assert str(err.value) == (
+        "x.csv line 1: unit 'blorp' is not a known unit; "
+        "expected a unit of angular velocity such as rad/s, rpm, min-1"
+    )
+
+
+def test_bad_quantity_text_names_where_and_text() -> None:
+    with pytest.raises(UnitError) as err:
+        parse_quantity("heavy", "inertia", where="move.toml: [load] inertia")
+    assert str(err.value) == (
+        "move.toml: [load] inertia: cannot read 'heavy' as a value of inertia; "
+        "expected a number followed by a unit such as kg·m², gcm², oz-in-s²"
+    )
+
+
+@pytest.mark.parametrize("value", [math.inf, -math.inf, math.nan])
+def test_non_finite_number_rejected(value: float) -> None:
+    with pytest.raises(UnitError, match="not a finite number"):
+        parse_quantity(value, "mass", where="m.toml: mass")
+
+
+def test_percent_is_not_an_angle_and_degree_is_not_a_number() -> None:
+    with pytest.raises(UnitError, match="not an angle unit"):
+        parse_unit("%", "angle")
+    with pytest.raises(UnitError, match="an angle, not a plain number"):
+        parse_unit("deg", "dimensionless")
+
+
+def test_every_dimension_has_si_unit_of_that_dimensionality() -> None:
+    from motorsel.catalog.fields import GEARHEAD_FIELDS, MOTOR_FIELDS
+    from motorsel.units import registry
+
+    reg = registry()
+    for name, dim in DIMENSIONS.items():
+        assert str(reg.Quantity(1.0, SI_UNITS[name] or "dimensionless").dimensionality) == dim
+    for f in MOTOR_FIELDS + GEARHEAD_FIELDS:
+        assert f.dimension in DIMENSIONS or f.dimension == "text", f.name
+        if f.dimension in DIMENSIONS:
+            assert to_si_factor(f.si_unit, f.dimension) == (1.0, 0.0), f.name
+
+
+def test_normalised_spelling_examples() -> None:
+    assert normalise_unit_text("mNm/A") == "(mN*m)/A"
+    assert normalise_unit_text("min -1 /V") == "rpm/V"
+    assert normalise_unit_text("\u2126") == "ohm"
+
+
+def test_importing_units_does_not_import_pint() -> None:
+    code = "import sys, motorsel.units; assert 'pint' not in sys.modules"
+    subprocess.run([sys.executable, "-c", code], check=True)
