@@ -1,0 +1,314 @@
+"""The selection engine: every motor, motor + gearhead and direct-coupled motor of a catalogue, evaluated for
+one move in a single vectorised pass (no Python loop per candidate).
+
+Pure: numpy/scipy and :mod:`motorsel.core` only; SI floats and arrays in and out, no I/O.
+
+The model (Meier & Raider 1976 plus the limits a real drive has)
+----------------------------------------------------------------
+Each *candidate* is a motor with one coupling:
+
+* ``"gear"`` (code 0): an ideal gear whose ratio the engine chooses in ``[ratio_min, ratio_max]``;
+* ``"gearhead"`` (code 1): a compatible catalogue gearhead (fixed ratio; its input inertia is added to the
+  rotor inertia);
+* ``"direct"`` (code 2): the load on the motor shaft, ``G = 1``.
+
+Datasheet values used (from :class:`~motorsel.core.catalog_arrays.MotorArrays`): stall torque ``Q_mo``,
+no-load speed ``N_m_inf``, rotor inertia ``I_m``, terminal resistance ``R_m`` and nominal voltage ``V_n``, as
+given (the ideal linear motor the paper assumes: torque constant ``Q_mo R_m / V_n``, back-emf constant
+``V_n / N_m_inf``, stall current ``V_n / R_m``).  The datasheet torque constant, stall current and mechanical
+time constant are *not* used.  ``max_speed``, the thermal resistances, ``max_winding_temperature``, ``mass``
+and ``price`` are used for limits and ranking only; gearhead ``ratio`` and ``inertia`` enter the physics,
+``max_intermittent_torque`` a limit, ``mass`` the ranking.  The gear is lossless, as in the paper: the
+gearhead ``efficiency`` is carried by the catalogue but not used (a real gearhead needs somewhat more motor
+torque; the margin is there to absorb that).
+
+For each candidate, with motor inertia seen ``I_m`` (rotor + gearhead input inertia):
+
+* ``T_m = I_m N_m_inf / Q_mo``, ``P_m = Q_mo N_m_inf / 4``, ``tau_s = T_s / T_m``, ``P_l = 8 N_ls^2 I_l / T_s^3``,
+  ``eta = G^2 I_m / (I_l + G^2 I_m)``.
+* Series resistance ``R_e = rho R_m`` (Table 2): ``tau_s* = tau_s / (1 + rho)``, ``P_m* = (1 + rho) P_m``; the
+  supply is raised by ``(1 + rho)``; the motor dissipates ``1 / (1 + rho)`` of the input power.
+* Voltage: the motor makes the move *exactly* in ``T_s`` at a voltage scaled by ``k`` (stall torque and
+  no-load speed scale by ``k``, ``T_m`` does not, ``P_m`` by ``k^2``):
+  ``k^2 = psi_m(eta, tau_s*) P_l / P_m*``.  Supply voltage ``U = k (1 + rho) V_n``.
+* Free gear: ``eta`` is the optimum of the objective's power at ``tau_s*`` (``psi_io`` for ``"rated"``, and
+  also for ``"time"``, ``"mass"`` and ``"price"``, where it is the ratio needing the least voltage;
+  ``psi_ir`` for ``"peak"``; ``psi_iav`` for ``"average"``), clipped to the eta range the allowed ratios
+  reach; for ``"peak"`` and ``"average"`` also clipped to the interval where ``k`` stays within the voltage
+  limit (the constrained optimum, found by a safeguarded Newton iteration on
+  ``psi_m(eta, tau_s*) = k_max^2 P_m* / P_l`` between the rated and the objective's optimum).
+  Gearhead and direct: ``eta`` follows from the fixed ratio.
+* ``eta_opt`` is the unconstrained optimum of the objective's power and ``fit = psi(eta) / psi(eta_opt) >= 1``
+  (``psi_io`` for rated/time/mass/price, ``psi_ir`` for peak, ``psi_iav`` for average).
+
+Limits (each failure sets a bit of ``reasons``; missing catalogue data sets the bit in ``unchecked``
+instead, and the candidate is *not* counted as passing that check):
+
+* supply voltage ``U`` vs ``voltage_max``; without ``voltage_max``: ``k <= 1`` (the motor at most at its nominal
+  voltage, i.e. ``U <= (1 + rho) V_n``);
+* peak current, just after torque reversal, ``k (V_n / R_m) (1 + tanh Gamma*)`` vs ``current_max``;
+* peak motor speed, at reversal, ``k (1 + rho) N_m_inf tanh Gamma*`` vs the motor's ``max_speed``;
+* gearhead peak output torque ``G k Q_mo (1 + tanh Gamma*)`` vs its ``max_intermittent_torque`` (this is the
+  motor's electromagnetic torque at reversal times ``G``: an upper bound of the torque the gear transmits,
+  which is ``(1 - eta)`` of it);
+* with ``dwell``: the motor's average dissipation over the cycle ``P_iav T_s / ((1 + rho)(T_s + dwell))`` vs
+  ``(T_max_winding - T_ambient) / (R_th,wh + R_th,ha)`` (steady state; the winding resistance's rise with
+  temperature is ignored).
+
+``margin`` is the smallest relative headroom ``(limit - value) / limit`` over the limits that were checked
+(the voltage limit is always checked): ``>= 0`` for feasible candidates, negative for infeasible ones.
+
+``min_move_time`` is the shortest time for the move at the voltage limit with the chosen ratio (Eq. 52):
+``T = (2 T_m* / eta) arccosh exp(eta N_ls / (2 T_m* N_l_inf*))`` with ``T_m* = (1 + rho) T_m`` and the
+no-load speed at the load ``N_l_inf* = k_max (1 + rho) N_m_inf / G``; it equals ``T_s`` when ``k = k_max``.
+
+Series resistance ``"auto"``: the smallest ``rho >= 0`` for which the limits that are monotone in ``rho``
+hold.  ``k``, the peak current and the gearhead torque fall as ``rho`` grows (lower bounds on ``rho``); the
+supply voltage and the peak speed rise (upper bounds).  Found by vectorised bisection in ``log(1 + rho)``
+(with the free gear at the rated optimum of each trial ``rho``, the ratio needing the least voltage); ``0``
+for a candidate feasible without resistance, and ``0`` with reason ``NO_SERIES_RESISTANCE`` when no ``rho``
+works.  The thermal limit is checked afterwards, at the chosen ``rho``.
+
+Ranking (feasible candidates only, ``order``): rated -> smallest ``P_m``; peak -> lowest
+``input_power_peak``; average -> lowest ``motor_dissipation_avg``; time -> shortest ``min_move_time``;
+mass -> lightest motor (+ gearhead), unknown last; price -> cheapest motor where known (a gearhead
+candidate's price is unknown: the catalogue has no gearhead prices), unknown last.  Ties: larger
+``margin`` first, then candidate index.
+
+Flagged motors are excluded (reason ``FLAGGED``) unless ``include_flagged``.  Catalogue rows whose physics
+data is missing or non-positive are rejected with reason ``BAD_DATA``; their numeric outputs are 0, never
+NaN.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motorsel.core.catalog_arrays import CatalogArrays
+
+COUPLINGS: tuple[str, ...] = ("gear", "gearhead", "direct")
+"""Coupling kinds; the code of each is its index (``EngineResult.coupling``)."""
+
+OBJECTIVES: tuple[str, ...] = ("rated", "peak", "average", "time", "mass", "price")
+"""Ranking objectives (see the module docstring)."""
+
+SERIES_MODES: tuple[str, ...] = ("none", "auto", "rho", "ohm")
+"""``MoveSpec.series_resistance``: none; auto (smallest rho that makes a candidate feasible); a ratio
+``rho = R_e / R_m`` (``series_value``); an absolute resistance ``R_e`` [ohm] (``series_value``)."""
+
+# ---- reason / unchecked bits ----------------------------------------------------------------------
+BAD_DATA = 1 << 0
+FLAGGED = 1 << 1
+VOLTAGE = 1 << 2
+CURRENT = 1 << 3
+SPEED = 1 << 4
+GEARHEAD_TORQUE = 1 << 5
+THERMAL = 1 << 6
+NO_SERIES_RESISTANCE = 1 << 7
+
+REASON_TEXT: dict[int, str] = {
+    BAD_DATA: "non-physical catalogue data (stall torque, no-load speed, inertia, resistance, voltage or ratio)",
+    FLAGGED: "flagged by a catalogue consistency check",
+    VOLTAGE: "supply voltage above the limit",
+    CURRENT: "peak current above the drive limit",
+    SPEED: "peak speed above the motor's max speed",
+    GEARHEAD_TORQUE: "peak output torque above the gearhead's max intermittent torque",
+    THERMAL: "average dissipation above the motor's thermal limit",
+    NO_SERIES_RESISTANCE: "no series resistance makes it feasible",
+}
+"""Generic label of each reason bit (also used for the ``unchecked`` bits)."""
+
+REASON_ARRAYS: dict[int, tuple[str, str]] = {
+    VOLTAGE: ("voltage", "voltage_limit"),
+    CURRENT: ("peak_current", "current_limit"),
+    SPEED: ("peak_speed", "speed_limit"),
+    GEARHEAD_TORQUE: ("peak_torque", "torque_limit"),
+    THERMAL: ("motor_dissipation_avg", "dissipation_limit"),
+}
+"""For each limit bit: (name of the ``EngineResult`` array holding the value, name of the one holding the
+limit), both SI, to build messages such as "supply voltage 61.2 V > 48 V"."""
+
+
+@dataclass(frozen=True)
+class MoveSpec:
+    """One move and the drive's limits, all SI.
+
+    Parameters
+    ----------
+    load_inertia : float
+        ``I_l`` [kg m^2] (> 0), everything rigidly attached to the load.
+    distance : float
+        ``N_ls`` [rad] at the load (> 0).
+    move_time : float
+        ``T_s`` [s] (> 0).
+    kinds : tuple of str
+        Which couplings to build candidates for (subset of :data:`COUPLINGS`).
+    ratio_min, ratio_max : float
+        Allowed range of the ideal free gear ratio (``"gear"`` only), ``0 < ratio_min <= ratio_max``.
+    voltage_max : float or None
+        Supply voltage limit [V]; ``None``: each motor at most at its nominal voltage (``k <= 1``).
+    current_max : float or None
+        Drive peak current limit [A]; ``None``: not checked.
+    series_resistance : {"none", "auto", "rho", "ohm"}
+        Series resistance mode (see :data:`SERIES_MODES`).
+    series_value : float
+        ``rho`` for ``"rho"``, ``R_e`` [ohm] for ``"ohm"`` (>= 0); ignored otherwise.
+    dwell : float or None
+        Rest after each move [s] (>= 0) for the thermal check; ``None``: no thermal check.
+    ambient : float
+        Ambient temperature [K].
+    objective : str
+        One of :data:`OBJECTIVES`.
+    include_flagged : bool
+        Rank motors flagged by the catalogue's consistency checks too.
+    """
+
+    load_inertia: float
+    distance: float
+    move_time: float
+    kinds: tuple[str, ...] = COUPLINGS
+    ratio_min: float = 1.0
+    ratio_max: float = 300.0
+    voltage_max: float | None = None
+    current_max: float | None = None
+    series_resistance: str = "none"
+    series_value: float = 0.0
+    dwell: float | None = None
+    ambient: float = 298.15
+    objective: str = "rated"
+    include_flagged: bool = False
+
+    def __post_init__(self) -> None:
+        def positive(name: str, value: float | None, allow_zero: bool = False) -> None:
+            if value is None:
+                return
+            v = float(value)
+            ok = math.isfinite(v) and (v >= 0.0 if allow_zero else v > 0.0)
+            if not ok:
+                need = ">= 0" if allow_zero else "> 0"
+                raise ValueError(f"MoveSpec.{name} = {value!r}: must be a finite number {need}")
+
+        positive("load_inertia", self.load_inertia)
+        positive("distance", self.distance)
+        positive("move_time", self.move_time)
+        positive("ratio_min", self.ratio_min)
+        positive("ratio_max", self.ratio_max)
+        positive("voltage_max", self.voltage_max)
+        positive("current_max", self.current_max)
+        positive("series_value", self.series_value, allow_zero=True)
+        positive("dwell", self.dwell, allow_zero=True)
+        positive("ambient", self.ambient)
+        if self.ratio_min > self.ratio_max:
+            raise ValueError(f"MoveSpec.ratio_min = {self.ratio_min!r} > ratio_max = {self.ratio_max!r}")
+        bad = [k for k in self.kinds if k not in COUPLINGS]
+        if bad or not self.kinds:
+            raise ValueError(f"MoveSpec.kinds = {self.kinds!r}: expected a non-empty subset of {COUPLINGS}")
+        if self.series_resistance not in SERIES_MODES:
+            raise ValueError(f"MoveSpec.series_resistance = {self.series_resistance!r}: expected one of {SERIES_MODES}")
+        if self.objective not in OBJECTIVES:
+            raise ValueError(f"MoveSpec.objective = {self.objective!r}: expected one of {OBJECTIVES}")
+
+
+F = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class EngineResult:
+    """One entry per candidate evaluated (length ``N``); numpy arrays, SI.
+
+    Candidates are laid out as: the ``"gear"`` candidates (one per motor, in motor order), then the
+    ``"gearhead"`` candidates (one per pair, in pair order), then the ``"direct"`` ones (one per motor), each
+    block present only if its kind is in ``MoveSpec.kinds``.  Rejected rows (``BAD_DATA``) hold 0 in every
+    float array, never NaN; limits not given (no ``current_max``, a motor without ``max_speed``...) are
+    ``inf`` in the ``*_limit`` arrays.
+    """
+
+    motor_index: NDArray[np.int64]  # index into CatalogArrays.motors
+    pair_index: NDArray[np.int64]  # index into CatalogArrays.pairs, -1 unless a gearhead
+    coupling: NDArray[np.int8]  # index into COUPLINGS
+    gear_ratio: F  # G = motor angle / load angle
+    eta: F  # inertia ratio used
+    eta_opt: F  # unconstrained optimum of the objective's power at tau_s*
+    fit: F  # psi(eta) / psi(eta_opt) >= 1
+    T_m: F  # motor time constant [s] (without series resistance, rotor + gearhead inertia)
+    tau_s: F  # T_s / T_m (without series resistance)
+    P_m: F  # rated power of the motor at nominal voltage, Q_mo N_m_inf / 4 [W]
+    P_l: F  # load power [W] (same for every candidate)
+    psi_m: F  # psi_m(eta, tau_s*) (the move needs k^2 P_m* = psi_m P_l)
+    psi_io: F  # at tau_s*
+    psi_ir: F
+    psi_iav: F
+    rho: F  # R_e / R_m
+    series_resistance: F  # R_e [ohm]
+    voltage: F  # supply voltage k (1 + rho) V_n [V]
+    voltage_fraction: F  # k
+    stall_current: F  # k V_n / R_m [A] (the current at stall at the operating voltage)
+    peak_current: F  # k (V_n / R_m)(1 + tanh Gamma*) [A], just after reversal
+    peak_speed: F  # k (1 + rho) N_m_inf tanh Gamma* [rad/s], motor shaft, at reversal
+    peak_torque: F  # G k Q_mo (1 + tanh Gamma*) [N m], at the load side, just after reversal
+    input_power_stall: F  # psi_io* P_l [W]
+    input_power_peak: F  # psi_ir* P_l [W]
+    input_power_avg: F  # psi_iav* P_l [W], over the move
+    motor_dissipation_avg: F  # [W] in the motor: input_power_avg / (1 + rho), times T_s/(T_s + dwell) with dwell
+    min_move_time: F  # [s] at the voltage limit with this ratio (Eq. 52)
+    margin: F  # min relative headroom over the checked limits (>= 0 when feasible)
+    feasible: NDArray[np.bool_]
+    reasons: NDArray[np.uint32]  # bitmask of failed checks (see REASON_TEXT)
+    unchecked: NDArray[np.uint32]  # bitmask of checks whose catalogue data is missing
+    order: NDArray[np.int64]  # indices of the feasible candidates, best first
+    required_rated_power: F  # k^2 P_m [W]: the rated power the motor itself needs (= psi_m P_l / (1 + rho))
+    voltage_limit: F  # [V] voltage_max, or (1 + rho) V_n without it
+    current_limit: F  # [A] current_max or inf
+    speed_limit: F  # [rad/s] motor max_speed (inf if unknown: see unchecked)
+    torque_limit: F  # [N m] gearhead max intermittent torque (inf for other couplings or unknown)
+    dissipation_limit: F  # [W] (T_max - T_amb) / (R_wh + R_ha) (inf without dwell or if unknown)
+    mass: F  # [kg] motor (+ gearhead); nan if unknown
+    price: F  # motor price (nan if unknown, and for gearhead candidates)
+
+    def __len__(self) -> int:
+        return int(self.motor_index.shape[0])
+
+
+def evaluate(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
+    """Evaluate every candidate of ``catalog`` for ``move`` and rank the feasible ones.
+
+    Parameters
+    ----------
+    move : MoveSpec
+        The move, the drive limits and the objective (SI).
+    catalog : CatalogArrays
+        Motors and compatible motor-gearhead pairs (SI, nan = not given).
+
+    Returns
+    -------
+    EngineResult
+        Arrays over all candidates built (see :class:`EngineResult` for the layout) and ``order``, the
+        feasible candidates best first.
+    """
+    from motorsel.core.engine_kernel import evaluate_catalog
+
+    return evaluate_catalog(move, catalog)
+
+
+__all__ = [
+    "BAD_DATA",
+    "COUPLINGS",
+    "CURRENT",
+    "FLAGGED",
+    "GEARHEAD_TORQUE",
+    "NO_SERIES_RESISTANCE",
+    "OBJECTIVES",
+    "REASON_ARRAYS",
+    "REASON_TEXT",
+    "SERIES_MODES",
+    "SPEED",
+    "THERMAL",
+    "VOLTAGE",
+    "EngineResult",
+    "MoveSpec",
+    "evaluate",
+]
