@@ -184,7 +184,12 @@ class Fig1Data:
                     "nu_prime": v.tolist(),
                 }
                 for g, ar, vr, vi, a, v in zip(
-                    self.gamma, self.alpha_r, self.nu_prime_r, self.nu_prime_inf, self.alpha, self.nu_prime,
+                    self.gamma,
+                    self.alpha_r,
+                    self.nu_prime_r,
+                    self.nu_prime_inf,
+                    self.alpha,
+                    self.nu_prime,
                     strict=True,
                 )
             ]
@@ -294,7 +299,7 @@ def fig2_data(etas: ArrayLike = FIG2_ETAS, tau_s: ArrayLike | None = None) -> Fi
     etas : array_like of float
         Inertia ratios in (0, 1).
     tau_s : array_like of float, optional
-        Normalised move times (> 0); default :func:`default_tau_s`.
+        Normalised move times (> 0); default 0.1 ... 1000, 200 log-spaced points.
 
     Returns
     -------
@@ -304,7 +309,7 @@ def fig2_data(etas: ArrayLike = FIG2_ETAS, tau_s: ArrayLike | None = None) -> Fi
     _positive("eta", e)
     if np.any(e >= 1.0):
         raise ValueError(f"eta must be < 1; got {e[e >= 1.0][0]!r}")
-    t = default_tau_s() if tau_s is None else np.atleast_1d(np.asarray(tau_s, dtype=np.float64)).ravel()
+    t = default_tau_s(200, 0.1, 1e3) if tau_s is None else np.atleast_1d(np.asarray(tau_s, dtype=np.float64)).ravel()
     _positive("tau_s", t)
     op = optimum(t, "rated")
     return Fig2Data(
