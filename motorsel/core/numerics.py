@@ -160,7 +160,10 @@ def f_ratio_derivative(gamma: ArrayLike) -> FloatArray:
     """``df/dGamma`` of :func:`f_ratio` (series below 0.05, closed form above)."""
     g = _arr(gamma)
     g2 = g * g
-    series = g * (-2.0 / 3.0 + g2 * (22.0 / 45.0 + g2 * (-173.0 / 630.0 + g2 * (659.0 / 4725.0))))
+    # Taylor series to Gamma^9 (the Gamma^9 term, -10067/149688, keeps it at 1e-15 relative up to the switch)
+    series = g * (
+        -2.0 / 3.0 + g2 * (22.0 / 45.0 + g2 * (-173.0 / 630.0 + g2 * (659.0 / 4725.0 + g2 * (-10067.0 / 149688.0))))
+    )
     gl = np.maximum(g, 0.05)
     t = np.tanh(gl)
     lc = ln_cosh(gl)
