@@ -157,15 +157,23 @@ def f_ratio_minus_one(gamma: ArrayLike) -> FloatArray:
 
 
 def f_ratio_derivative(gamma: ArrayLike) -> FloatArray:
-    """``df/dGamma`` of :func:`f_ratio` (series below 0.05, closed form above)."""
+    """``df/dGamma`` of :func:`f_ratio` (series below 0.05, closed forms above; tends to ``-ln 2 / Gamma^2``)."""
     g = _arr(gamma)
-    g2 = g * g
-    # Taylor series to Gamma^9 (the Gamma^9 term, -10067/149688, keeps it at 1e-15 relative up to the switch)
-    series = g * (
-        -2.0 / 3.0 + g2 * (22.0 / 45.0 + g2 * (-173.0 / 630.0 + g2 * (659.0 / 4725.0 + g2 * (-10067.0 / 149688.0))))
-    )
-    gl = np.maximum(g, 0.05)
-    t = np.tanh(gl)
-    lc = ln_cosh(gl)
-    direct = t / lc + gl * sech_sq(gl) / lc - gl * t * t / (lc * lc)
-    return np.where(g < 0.05, series, direct)
+    with np.errstate(over="ignore", under="ignore"):  # huge Gamma: the true value underflows to -0
+        g2 = g * g
+        # Taylor series to Gamma^9 (the Gamma^9 term, -10067/149688, keeps it at 1e-15 relative up to the switch)
+        series = g * (
+            -2.0 / 3.0 + g2 * (22.0 / 45.0 + g2 * (-173.0 / 630.0 + g2 * (659.0 / 4725.0 + g2 * (-10067.0 / 149688.0))))
+        )
+        gl = np.maximum(g, 0.05)
+        t = np.tanh(gl)
+        lc = ln_cosh(gl)
+        s2 = sech_sq(gl)
+        direct = t / lc + gl * s2 / lc - gl * t * t / (lc * lc)
+        # For Gamma >= 1 the first and last terms cancel (df/dGamma ~ -ln 2 / Gamma^2); with
+        # ln cosh - Gamma tanh = log1p(e^{-2 Gamma}) - ln 2 + Gamma (1 - tanh) the numerator has no cancellation.
+        gh = np.maximum(g, 1.0)
+        th, lch, s2h = np.tanh(gh), ln_cosh(gh), sech_sq(gh)
+        e = np.exp(-2.0 * gh)
+        large = (th * (gh * one_minus_tanh(gh) + np.log1p(e) - _LN2) + gh * s2h * lch) / (lch * lch)
+    return np.where(g < 0.05, series, np.where(g < 1.0, direct, large))
