@@ -1,0 +1,1 @@
+"""Independent high-precision references for the theory core (mpmath), written from the paper, not the code."""
