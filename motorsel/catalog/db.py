@@ -1,0 +1,297 @@
+"""Where the catalogue database is, how to open it, and how its schema is migrated.
+
+URL resolution: ``--db URL`` > ``$MOTORSEL_DB`` > the SQLite file ``motorsel.sqlite`` in ``$MOTORSEL_DATA_DIR``
+or, without it, in ``platformdirs.user_data_dir("motorsel")``.
+
+SQLite connections use WAL journaling, a busy timeout and foreign keys; write transactions start with
+``BEGIN IMMEDIATE`` so that two importers on one file queue instead of failing.  Migrations are Alembic
+scripts shipped with the package (``migrations/`` in a source checkout, ``motorsel/_data/migrations`` in an
+installed wheel) and run from code; no ``alembic.ini`` is needed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from motorsel.errors import DatabaseError
+
+if TYPE_CHECKING:
+    from alembic.config import Config
+    from sqlalchemy.engine import Connection, Engine
+
+SQLITE_BUSY_TIMEOUT_S = 60.0
+DB_FILE_NAME = "motorsel.sqlite"
+_PKG_DIR = Path(__file__).resolve().parents[1]  # .../motorsel
+
+
+@dataclass(frozen=True)
+class DbTarget:
+    """A resolved database location."""
+
+    url: str
+    is_default: bool  # True when neither --db nor MOTORSEL_DB chose it
+
+    @property
+    def display(self) -> str:
+        """The URL with any password hidden."""
+        return display_url(self.url)
+
+
+def default_data_dir() -> Path:
+    """motorsel's data directory: ``$MOTORSEL_DATA_DIR`` or the platform's user data directory."""
+    env = os.environ.get("MOTORSEL_DATA_DIR")
+    if env:
+        return Path(env)
+    import platformdirs
+
+    return Path(platformdirs.user_data_dir("motorsel"))
+
+
+def default_db_path() -> Path:
+    """Path of the default SQLite database file."""
+    return default_data_dir() / DB_FILE_NAME
+
+
+def resolve_url(db: str | None = None) -> DbTarget:
+    """Pick the database URL: ``db`` (the ``--db`` option), else ``$MOTORSEL_DB``, else the default file."""
+    if db:
+        return DbTarget(db, False)
+    env = os.environ.get("MOTORSEL_DB")
+    if env:
+        return DbTarget(env, False)
+    return DbTarget(f"sqlite:///{default_db_path()}", True)
+
+
+def display_url(url: str) -> str:
+    """``url`` with its password replaced by ``***`` (for messages)."""
+    try:
+        from sqlalchemy.engine import make_url
+
+        return make_url(url).render_as_string(hide_password=True)
+    except Exception:
+        return url
+
+
+def _is_sqlite(url: str) -> bool:
+    return url.split(":", 1)[0].split("+", 1)[0] == "sqlite"
+
+
+def make_engine(url: str) -> Engine:
+    """Create a SQLAlchemy engine for ``url`` (SQLite: WAL, busy timeout, foreign keys, IMMEDIATE writes).
+
+    Raises
+    ------
+    DatabaseError
+        If ``url`` is not a usable SQLAlchemy URL.
+    """
+    from sqlalchemy import create_engine, event
+    from sqlalchemy.exc import ArgumentError, NoSuchModuleError
+
+    try:
+        if _is_sqlite(url):
+            from sqlalchemy.engine import make_url
+
+            parsed = make_url(url)
+            if parsed.database and parsed.database != ":memory:" and not parsed.database.startswith("file:"):
+                Path(parsed.database).expanduser().parent.mkdir(parents=True, exist_ok=True)
+            engine = create_engine(url, connect_args={"timeout": SQLITE_BUSY_TIMEOUT_S})
+        else:
+            engine = create_engine(url, pool_pre_ping=True)
+    except (ArgumentError, NoSuchModuleError, ValueError) as exc:
+        raise DatabaseError(
+            f"not a usable database URL: {url!r} ({exc}); expected e.g. sqlite:///path/to/motorsel.sqlite "
+            "or postgresql+psycopg://user@host:5432/dbname"
+        ) from None
+    except OSError as exc:
+        raise DatabaseError(f"cannot create the directory for database {display_url(url)}: {exc}") from None
+
+    if engine.dialect.name == "sqlite":
+
+        @event.listens_for(engine, "connect")
+        def _sqlite_connect(dbapi_conn, _record) -> None:  # pragma: no cover - trivial
+            dbapi_conn.isolation_level = None  # SQLAlchemy emits BEGIN itself (below)
+            cur = dbapi_conn.cursor()
+            cur.execute(f"PRAGMA busy_timeout = {int(SQLITE_BUSY_TIMEOUT_S * 1000)}")
+            with contextlib.suppress(Exception):
+                cur.execute("PRAGMA journal_mode = WAL")
+            cur.execute("PRAGMA foreign_keys = ON")
+            cur.execute("PRAGMA synchronous = NORMAL")
+            cur.close()
+
+        @event.listens_for(engine, "begin")
+        def _sqlite_begin(conn) -> None:
+            mode = conn.get_execution_options().get("motorsel_begin", "DEFERRED")
+            conn.exec_driver_sql(f"BEGIN {mode}")
+
+    return engine
+
+
+@contextlib.contextmanager
+def write_transaction(engine: Engine) -> Iterator[Connection]:
+    """A connection inside one write transaction, committed on success, rolled back on any error.
+
+    On SQLite the transaction starts with ``BEGIN IMMEDIATE`` (the write lock is taken at once, concurrent
+    writers wait up to the busy timeout); on PostgreSQL a transaction-level advisory lock serialises
+    motorsel's writers.
+    """
+    from sqlalchemy import text
+    from sqlalchemy.exc import OperationalError
+
+    try:
+        with engine.connect() as conn:
+            conn = conn.execution_options(motorsel_begin="IMMEDIATE")
+            with conn.begin():
+                if engine.dialect.name == "postgresql":
+                    conn.execute(text("SELECT pg_advisory_xact_lock(7243001)"))
+                yield conn
+    except OperationalError as exc:
+        raise DatabaseError(f"database {display_url(str(engine.url))}: {exc.orig}") from None
+
+
+# --------------------------------------------------------------------------------------------- migrations
+def migrations_dir() -> Path:
+    """The Alembic script directory: ``migrations/`` of a source checkout, else the wheel's copy."""
+    candidates = (_PKG_DIR.parent / "migrations", _PKG_DIR / "_data" / "migrations")
+    for cand in candidates:
+        if (cand / "env.py").is_file() and (cand / "versions").is_dir():
+            return cand
+    raise DatabaseError(
+        "motorsel's database migrations are missing (looked in " + ", ".join(str(c) for c in candidates) + ")"
+    )
+
+
+def alembic_config(connection: Connection | None = None, url: str | None = None) -> Config:
+    """An Alembic Config built in code from the package's own migration scripts."""
+    from alembic.config import Config
+
+    cfg = Config()
+    cfg.set_main_option("script_location", str(migrations_dir()))
+    if url:
+        cfg.set_main_option("sqlalchemy.url", url.replace("%", "%%"))
+    if connection is not None:
+        cfg.attributes["connection"] = connection
+    return cfg
+
+
+def head_revision() -> str:
+    """The newest schema revision this motorsel knows."""
+    from alembic.script import ScriptDirectory
+
+    head = ScriptDirectory.from_config(alembic_config()).get_current_head()
+    assert head is not None
+    return head
+
+
+def current_revision(engine: Engine) -> str | None:
+    """The database's schema revision, or None for a database motorsel never migrated."""
+    from alembic.runtime.migration import MigrationContext
+    from sqlalchemy.exc import DBAPIError
+
+    try:
+        with engine.connect() as conn:
+            return MigrationContext.configure(conn).get_current_revision()
+    except DBAPIError as exc:
+        raise DatabaseError(f"cannot open database {display_url(str(engine.url))}: {exc.orig}") from None
+
+
+def upgrade(engine: Engine, revision: str = "head") -> None:
+    """Migrate the database up to ``revision`` (in one locked transaction)."""
+    from alembic import command
+    from alembic.util import CommandError
+
+    with write_transaction(engine) as conn:
+        try:
+            command.upgrade(alembic_config(conn), revision)
+        except CommandError as exc:
+            raise DatabaseError(f"cannot upgrade to revision {revision!r}: {exc}") from None
+
+
+def downgrade(engine: Engine, revision: str) -> None:
+    """Migrate the database down to ``revision`` (``base`` drops every motorsel table)."""
+    from alembic import command
+    from alembic.util import CommandError
+
+    with write_transaction(engine) as conn:
+        try:
+            command.downgrade(alembic_config(conn), revision)
+        except CommandError as exc:
+            raise DatabaseError(f"cannot downgrade to revision {revision!r}: {exc}") from None
+
+
+def _has_any_table(engine: Engine) -> bool:
+    from sqlalchemy import inspect
+
+    return bool(inspect(engine).get_table_names())
+
+
+def ensure_schema(engine: Engine) -> None:
+    """Create the schema in a brand-new database; refuse a database at another revision.
+
+    Raises
+    ------
+    DatabaseError
+        ``database at revision X, motorsel needs Y: run `motorsel db upgrade```, or when the database holds
+        tables that are not motorsel's.
+    """
+    head = head_revision()
+    current = current_revision(engine)
+    if current == head:
+        return
+    if current is None:
+        if _has_any_table(engine) and _foreign_tables(engine):
+            raise DatabaseError(
+                f"database {display_url(str(engine.url))} has tables but no motorsel schema revision: "
+                "run `motorsel db upgrade` to create motorsel's tables there, or choose another --db"
+            )
+        upgrade(engine, "head")
+        return
+    raise DatabaseError(
+        f"database at revision {current}, motorsel needs {head}: run `motorsel db upgrade`"
+        + ("" if _revision_known(current) else " (revision unknown to this motorsel: is it a newer version?)")
+    )
+
+
+def _foreign_tables(engine: Engine) -> list[str]:
+    from sqlalchemy import inspect
+
+    return [t for t in inspect(engine).get_table_names() if t != "alembic_version"]
+
+
+def _revision_known(rev: str) -> bool:
+    from alembic.script import ScriptDirectory
+    from alembic.util import CommandError
+
+    try:
+        return ScriptDirectory.from_config(alembic_config()).get_revision(rev) is not None
+    except CommandError:
+        return False
+
+
+def open_engine(db: str | None = None, *, bootstrap: bool = True, progress: bool = True) -> Engine:
+    """Open the catalogue database, ready to use.
+
+    Resolves the URL (see :func:`resolve_url`), creates and migrates a brand-new database, refuses one at
+    an older revision, and on first use of an empty *default* database imports the bundled catalogues.
+
+    Parameters
+    ----------
+    db
+        A SQLAlchemy URL, or None for ``$MOTORSEL_DB`` / the default file.
+    bootstrap
+        Import the bundled catalogues into an empty default database.
+    progress
+        Show a progress bar on stderr while bootstrapping.
+    """
+    target = resolve_url(db)
+    engine = make_engine(target.url)
+    ensure_schema(engine)
+    if bootstrap and target.is_default:
+        from motorsel.catalog.bootstrap import bootstrap_if_empty
+
+        bootstrap_if_empty(engine, progress=progress)
+    return engine

@@ -1,0 +1,431 @@
+"""Store a parsed datasheet file in the catalogue database, in ONE transaction.
+
+* Every file becomes an ``import_batches`` row (file name, SHA-256, profile, time, row counts).
+* Motors and gearheads are upserted on vendor + part number.  A file whose SHA-256 was already imported with
+  the same profile changes nothing (status ``"unchanged"``, no batch row).
+* Rows keep the batch id and line that last wrote them, the row key, the names of derived fields, and per
+  field the original text, unit and column (``sources``).
+* A second source for the same vendor + part number is merged field by field: a printed value replaces
+  anything; a derived value never replaces a printed value from another file; a value the new file does not
+  give keeps the old one, unless the old one came from a file of the same name (the datasheet dropped it).
+* Compatibility lists resolve motor keys exactly and gearhead keys exactly or, ending in ``*``, by prefix,
+  among the gearheads of the motor's vendor; the pairs of every motor named in the file are replaced.
+* Any error rolls the whole file back; nothing is half-written.
+"""
+
+from __future__ import annotations
+
+import bisect
+import os
+import time
+from dataclasses import asdict, dataclass, field
+from datetime import UTC, datetime
+from typing import TYPE_CHECKING, Any, Literal
+
+from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS
+from motorsel.errors import CatalogError
+
+if TYPE_CHECKING:
+    from sqlalchemy.engine import Connection, Engine
+
+    from motorsel.catalog.records import CheckResult, ParsedFile, Record
+
+#: Test hook: seconds to sleep inside the write transaction, after the rows are written, before commit.
+SLEEP_HOOK_ENV = "MOTORSEL_TEST_STORE_SLEEP"
+
+Status = Literal["imported", "updated", "unchanged", "dry-run"]
+
+
+@dataclass
+class StoreResult:
+    """What storing one file did."""
+
+    file: str
+    sha256: str
+    profile: str
+    table: str
+    status: Status
+    batch_id: int | None
+    n_rows: int
+    inserted: int = 0
+    updated: int = 0
+    unchanged: int = 0
+    rejected: int = 0
+    pairs: int = 0
+    unresolved: list[str] = field(default_factory=list)  # compatibility keys that matched nothing
+    flagged: int = 0
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return asdict(self)
+
+
+def store_parsed(
+    engine: Engine,
+    parsed: ParsedFile,
+    *,
+    dry_run: bool = False,
+    on_error: Literal["abort", "skip"] = "abort",
+) -> StoreResult:
+    """Store ``parsed`` in the database behind ``engine`` in one transaction.
+
+    Parameters
+    ----------
+    engine
+        An engine from :func:`motorsel.catalog.db.open_engine` (schema at head).
+    parsed
+        The parsed file.
+    dry_run
+        Do everything, report the counts, then roll back.
+    on_error
+        For compatibility files: ``"abort"`` makes a motor or gearhead key that is not in the database an
+        error; ``"skip"`` leaves it out and lists it in ``unresolved``.
+
+    Raises
+    ------
+    CatalogError
+        A compatibility key that cannot be resolved (``on_error="abort"``).
+    DatabaseError
+        The database cannot be written.
+    """
+    from sqlalchemy import select
+
+    from motorsel.catalog.db import write_transaction
+    from motorsel.catalog.models import ImportBatch
+
+    file_name = parsed.path.name
+    result = StoreResult(
+        file=file_name,
+        sha256=parsed.sha256,
+        profile=parsed.profile,
+        table=parsed.table,
+        status="imported",
+        batch_id=None,
+        n_rows=parsed.n_rows,
+        rejected=len(parsed.rejected),
+    )
+
+    class _Rollback(Exception):
+        pass
+
+    try:
+        with write_transaction(engine) as conn:
+            seen = conn.execute(
+                select(ImportBatch.id)
+                .where(ImportBatch.sha256 == parsed.sha256, ImportBatch.profile == parsed.profile)
+                .limit(1)
+            ).scalar()
+            if seen is not None:
+                result.status = "unchanged"
+                result.batch_id = int(seen)
+                result.unchanged = len(parsed.records) + len(parsed.compat)
+                return result
+            batch_id = _insert_batch(conn, parsed)
+            result.batch_id = batch_id
+            if parsed.table == "compatibility":
+                _store_compat(conn, parsed, batch_id, result, on_error)
+            else:
+                _store_rows(conn, parsed, batch_id, result)
+            if result.inserted == 0 and result.updated == 0 and result.pairs == 0:
+                result.status = "unchanged"
+            elif result.inserted == 0:
+                result.status = "updated"
+            conn.execute(
+                ImportBatch.__table__.update()
+                .where(ImportBatch.id == batch_id)
+                .values(
+                    n_inserted=result.inserted,
+                    n_updated=result.updated,
+                    n_unchanged=result.unchanged,
+                    n_pairs=result.pairs,
+                    summary={"unresolved": result.unresolved[:1000], "flagged": result.flagged},
+                )
+            )
+            sleep = os.environ.get(SLEEP_HOOK_ENV)
+            if sleep:
+                print(f"motorsel-store-hook: sleeping {sleep} s inside the transaction", flush=True)
+                time.sleep(float(sleep))
+            if dry_run:
+                result.status = "dry-run"
+                result.batch_id = None
+                raise _Rollback
+    except _Rollback:
+        pass
+    return result
+
+
+def _insert_batch(conn: Connection, parsed: ParsedFile) -> int:
+    from motorsel.catalog.models import ImportBatch
+
+    res = conn.execute(
+        ImportBatch.__table__.insert().values(
+            file_name=parsed.path.name,
+            sha256=parsed.sha256,
+            profile=parsed.profile,
+            table_kind=parsed.table,
+            imported_at=datetime.now(UTC),
+            n_rows=parsed.n_rows,
+            n_inserted=0,
+            n_updated=0,
+            n_unchanged=0,
+            n_rejected=len(parsed.rejected),
+            n_pairs=0,
+            summary={},
+        )
+    )
+    return int(res.inserted_primary_key[0])
+
+
+# ------------------------------------------------------------------------------------------ motors, gearheads
+def _check_dicts(checks: list[CheckResult]) -> list[dict[str, Any]]:
+    return [asdict(c) for c in checks]
+
+
+def _record_row(rec: Record, columns: tuple[str, ...], file_name: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(values, sources) of one record: column -> SI value, field -> provenance."""
+    values: dict[str, Any] = {}
+    sources: dict[str, Any] = {}
+    for name in columns:
+        fv = rec.fields.get(name)
+        if fv is None:
+            values[name] = None
+            continue
+        v = fv.value
+        if isinstance(v, float) and v != v:  # NaN never stored: "not given"
+            v = None
+        values[name] = v
+        if v is not None:
+            sources[name] = {
+                "raw": fv.raw,
+                "unit": fv.unit,
+                "column": fv.column,
+                "derived": bool(fv.derived),
+                "note": fv.note,
+                "file": file_name,
+                "line": rec.line,
+            }
+    return values, sources
+
+
+def merge_fields(
+    old_values: dict[str, Any],
+    old_sources: dict[str, Any],
+    new_values: dict[str, Any],
+    new_sources: dict[str, Any],
+    file_name: str,
+    columns: tuple[str, ...],
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Merge a new source's fields into a stored row (rules in the module docstring)."""
+    values: dict[str, Any] = {}
+    sources: dict[str, Any] = {}
+    for name in columns:
+        nv, ns = new_values.get(name), new_sources.get(name)
+        ov, os_ = old_values.get(name), old_sources.get(name)
+        if nv is not None:
+            old_printed_elsewhere = (
+                ov is not None and os_ is not None and not os_.get("derived") and os_.get("file") != file_name
+            )
+            if ns is not None and ns.get("derived") and old_printed_elsewhere:
+                values[name], sources[name] = ov, os_
+            else:
+                values[name], sources[name] = nv, ns
+        elif ov is not None and os_ is not None and os_.get("file") != file_name:
+            values[name], sources[name] = ov, os_
+        else:
+            values[name] = None
+    return values, sources
+
+
+def _recheck(values: dict[str, Any], rec: Record) -> tuple[list[dict[str, Any]], bool]:
+    """Consistency checks of a merged motor row (the parser's checks, re-run on the merged values)."""
+    try:
+        from motorsel.catalog import checks as checks_mod
+        from motorsel.catalog.records import FieldValue
+    except ImportError:  # pragma: no cover - the parser's module is always shipped
+        return _check_dicts(rec.checks), rec.flagged
+    run = getattr(checks_mod, "run_checks", None)
+    if run is None:  # pragma: no cover
+        return _check_dicts(rec.checks), rec.flagged
+    fields = {k: FieldValue(v, "", "", "") for k, v in values.items() if v is not None}
+    out = run(fields)
+    results = list(out[0] if isinstance(out, tuple) else out)
+    flagged = out[1] if isinstance(out, tuple) else any(c.passed is False for c in results)
+    return _check_dicts(results), bool(flagged)
+
+
+def _store_rows(conn: Connection, parsed: ParsedFile, batch_id: int, result: StoreResult) -> None:
+    from sqlalchemy import bindparam, select
+
+    from motorsel.catalog.models import Gearhead, Motor
+
+    is_motor = parsed.table == "motor"
+    model = Motor if is_motor else Gearhead
+    table = model.__table__
+    columns = MOTOR_VALUE_COLUMNS if is_motor else GEARHEAD_VALUE_COLUMNS
+    file_name = parsed.path.name
+    vendors = sorted({r.vendor for r in parsed.records})
+    existing: dict[tuple[str, str], dict[str, Any]] = {}
+    if vendors:
+        extra_cols = [table.c.id, table.c.row_key, table.c.sources, table.c.extra, table.c.line, table.c.batch_id]
+        if is_motor:
+            extra_cols += [table.c.checks, table.c.flagged]
+        sel = select(*[table.c[c] for c in columns], *extra_cols).where(table.c.vendor.in_(vendors))
+        for row in conn.execute(sel).mappings():
+            existing[(row["vendor"], row["part_number"])] = dict(row)
+
+    inserts: list[dict[str, Any]] = []
+    updates: list[dict[str, Any]] = []
+    first_line: dict[tuple[str, str], int] = {}
+    for rec in parsed.records:
+        ident = (rec.vendor, rec.part_number)
+        if ident in first_line:
+            raise CatalogError(
+                f"{file_name} line {rec.line}: {rec.vendor} part number {rec.part_number!r} already given on line "
+                f"{first_line[ident]}; each vendor + part number may appear once per file"
+            )
+        first_line[ident] = rec.line
+        new_values, new_sources = _record_row(rec, columns, file_name)
+        old = existing.get((rec.vendor, rec.part_number))
+        if old is None:
+            values, sources = new_values, new_sources
+            checks, flagged = (_check_dicts(rec.checks), rec.flagged) if is_motor else ([], False)
+            row_key = rec.key
+        else:
+            values, sources = merge_fields(
+                {c: old[c] for c in columns}, old["sources"] or {}, new_values, new_sources, file_name, columns
+            )
+            if is_motor:
+                if values == new_values:
+                    checks, flagged = _check_dicts(rec.checks), rec.flagged
+                else:
+                    checks, flagged = _recheck(values, rec)
+            row_key = rec.key if rec.key is not None else old["row_key"]
+        derived = sorted(k for k, s in sources.items() if s.get("derived"))
+        row: dict[str, Any] = {
+            **values,
+            "batch_id": batch_id,
+            "line": rec.line,
+            "row_key": row_key,
+            "derived": derived,
+            "sources": sources,
+            "extra": dict(rec.extra),
+        }
+        if is_motor:
+            row["checks"] = checks
+            row["flagged"] = flagged
+            result.flagged += int(flagged)
+        if old is None:
+            inserts.append(row)
+            continue
+        same = all(old[c] == values[c] for c in columns) and old["sources"] == sources and old["row_key"] == row_key
+        if is_motor:
+            same = same and old["checks"] == checks and bool(old["flagged"]) == flagged
+        same = same and (old["extra"] or {}) == row["extra"]
+        if same:
+            result.unchanged += 1
+            continue
+        row["_id"] = old["id"]
+        updates.append(row)
+
+    if inserts:
+        conn.execute(table.insert(), inserts)
+    if updates:
+        stmt = table.update().where(table.c.id == bindparam("_id"))
+        # bindparam names must not collide with column names in executemany updates
+        conn.execute(stmt, updates)
+    result.inserted = len(inserts)
+    result.updated = len(updates)
+
+
+# --------------------------------------------------------------------------------------------- compatibility
+def _store_compat(conn: Connection, parsed: ParsedFile, batch_id: int, result: StoreResult, on_error: str) -> None:
+    from sqlalchemy import select
+
+    from motorsel.catalog.models import Compatibility, Gearhead, Motor
+
+    motor_by_key: dict[str, tuple[int, str]] = {}
+    motor_sel = select(Motor.id, Motor.row_key, Motor.vendor).where(Motor.row_key.isnot(None))
+    for mid, key, vendor in conn.execute(motor_sel):
+        motor_by_key[key] = (mid, vendor)
+    gh_keys: dict[str, tuple[list[str], list[int]]] = {}
+    for gid, key, vendor in conn.execute(
+        select(Gearhead.id, Gearhead.row_key, Gearhead.vendor)
+        .where(Gearhead.row_key.isnot(None))
+        .order_by(Gearhead.vendor, Gearhead.row_key)
+    ):
+        keys, ids = gh_keys.setdefault(vendor, ([], []))
+        keys.append(key)
+        ids.append(gid)
+    for keys, ids in gh_keys.values():  # order by Python's str ordering (the database collation may differ)
+        order = sorted(range(len(keys)), key=keys.__getitem__)
+        keys[:] = [keys[i] for i in order]
+        ids[:] = [ids[i] for i in order]
+
+    file_name = parsed.path.name
+    new_pairs: dict[int, dict[int, int]] = {}  # motor id -> gearhead id -> line
+    for rec in parsed.compat:
+        hit = motor_by_key.get(rec.motor_key)
+        if hit is None:
+            if on_error == "abort":
+                raise CatalogError(
+                    f"{file_name} line {rec.line}, column 1: motor key {rec.motor_key!r} is not in the database; "
+                    "import the motor file before its compatibility list (or use --on-error skip)"
+                )
+            result.unresolved.append(f"line {rec.line}: motor {rec.motor_key}")
+            continue
+        motor_id, vendor = hit
+        keys, ids = gh_keys.get(vendor, ([], []))
+        pairs = new_pairs.setdefault(motor_id, {})
+        for col, gkey in enumerate(rec.gearhead_keys, start=2):
+            if gkey.endswith("*"):
+                prefix = gkey[:-1]
+                lo = bisect.bisect_left(keys, prefix)
+                hi = lo
+                while hi < len(keys) and keys[hi].startswith(prefix):
+                    hi += 1
+                matched = ids[lo:hi]
+                if not matched:
+                    result.unresolved.append(f"line {rec.line}: prefix {gkey}")
+            else:
+                i = bisect.bisect_left(keys, gkey)
+                matched = [ids[i]] if i < len(keys) and keys[i] == gkey else []
+                if not matched:
+                    if on_error == "abort":
+                        raise CatalogError(
+                            f"{file_name} line {rec.line}, column {col}: gearhead key {gkey!r} is not a "
+                            f"{vendor} gearhead in the database; import the gearhead file first (or use "
+                            "--on-error skip)"
+                        )
+                    result.unresolved.append(f"line {rec.line}: gearhead {gkey}")
+            for gid in matched:
+                pairs.setdefault(gid, rec.line)
+
+    table = Compatibility.__table__
+    motor_ids = sorted(new_pairs)
+    old_pairs: dict[int, set[int]] = {}
+    for chunk in _chunks(motor_ids, 500):
+        for mid, gid in conn.execute(select(table.c.motor_id, table.c.gearhead_id).where(table.c.motor_id.in_(chunk))):
+            old_pairs.setdefault(mid, set()).add(gid)
+    to_delete: list[int] = []
+    rows: list[dict[str, Any]] = []
+    for mid in motor_ids:
+        new = new_pairs[mid]
+        if old_pairs.get(mid, set()) == set(new):
+            result.unchanged += 1
+            continue
+        if mid in old_pairs:
+            to_delete.append(mid)
+            result.updated += 1
+        else:
+            result.inserted += 1
+        rows.extend({"motor_id": mid, "gearhead_id": gid, "batch_id": batch_id, "line": ln} for gid, ln in new.items())
+    for chunk in _chunks(to_delete, 500):
+        conn.execute(table.delete().where(table.c.motor_id.in_(chunk)))
+    if rows:
+        conn.execute(table.insert(), rows)
+    result.pairs = len(rows)
+
+
+def _chunks(seq: list[int], n: int):
+    for i in range(0, len(seq), n):
+        yield seq[i : i + n]

@@ -1,0 +1,93 @@
+"""Helpers for the database tests: hand-built records (independent of the CSV parser) and engines."""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+from typing import Any
+
+from motorsel.catalog.records import CheckResult, CompatRecord, FieldValue, ParsedFile, Record
+
+# A maxon EC 90 flat (597974) as printed in the maxon web catalogue, converted by hand to SI:
+# 30 V, 2080 rpm, 14600 mNm, 5100 gcm^2, 0.28 ohm, 136 mNm/A, 7.72 ms.
+EC90 = {
+    "vendor": ("maxon", "maxon", ""),
+    "part_number": ("597974", "597974", ""),
+    "name": ("EC 90 flat", "EC 90 flat", ""),
+    "nominal_voltage": (30.0, "30", "V"),
+    "no_load_speed": (2080 * 2 * 3.141592653589793 / 60, "2080", "rpm"),
+    "stall_torque": (14.6, "14600", "mNm"),
+    "rotor_inertia": (5.1e-4, "5100", "gcm²"),
+    "terminal_resistance": (0.28, "0.28", "Ω"),
+    "torque_constant": (0.136, "136", "mNm/A"),
+    "mechanical_time_constant": (7.72e-3, "7.72", "ms"),
+}
+
+
+def fv(
+    value: Any, raw: str = "", unit: str = "", column: str = "", derived: bool = False, note: str = ""
+) -> FieldValue:
+    return FieldValue(value, raw, unit, column or "", derived, note)
+
+
+def motor(
+    part: str,
+    vendor: str = "maxon",
+    line: int = 2,
+    key: str | None = None,
+    flagged: bool = False,
+    derived: tuple[str, ...] = (),
+    **values: Any,
+) -> Record:
+    """A motor record; ``values`` are SI floats (raw text = repr of the value, unit = SI)."""
+    fields = {"vendor": fv(vendor, vendor, "", "vendor"), "part_number": fv(part, part, "", "part_number")}
+    for name, v in values.items():
+        if name in derived:
+            fields[name] = fv(v, "", "", "", True, f"{name} derived")
+        else:
+            fields[name] = fv(v, str(v), "SI", f"{name} [SI]")
+    checks = [CheckResult("k_t*N_m_inf vs V", 1.0, 1.0, 1.0, not flagged, "ok" if not flagged else "off by 40 %")]
+    return Record("motor", line, key, fields, checks, flagged, {"note": "x"})
+
+
+def gearhead(part: str, vendor: str = "maxon", line: int = 2, key: str | None = None, **values: Any) -> Record:
+    fields = {"vendor": fv(vendor, vendor, "", "vendor"), "part_number": fv(part, part, "", "part_number")}
+    for name, v in values.items():
+        fields[name] = fv(v, str(v), "", name)
+    return Record("gearhead", line, key, fields, [], False, {})
+
+
+def parsed(
+    path: str | Path,
+    table: str,
+    records: list[Record] | None = None,
+    compat: list[CompatRecord] | None = None,
+    profile: str = "test",
+    salt: str = "",
+) -> ParsedFile:
+    """A ParsedFile whose SHA-256 is derived from its content (so changed content = new SHA)."""
+    records = records or []
+    compat = compat or []
+    sha = hashlib.sha256((repr(records) + repr(compat) + salt).encode()).hexdigest()
+    return ParsedFile(
+        Path(path),
+        sha,
+        profile,
+        "utf-8",
+        table,
+        records,
+        compat,
+        [],  # type: ignore[arg-type]
+        len(records) + len(compat),
+    )
+
+
+def ec90(line: int = 2, **over: Any) -> Record:
+    vals = {k: v[0] for k, v in EC90.items() if k not in {"vendor", "part_number"}}
+    vals.update(over)
+    rec = motor("597974", line=line, key="MM_597974", **vals)
+    for k, (v, raw, unit) in EC90.items():
+        if k in over:
+            continue
+        rec.fields[k] = fv(v, raw, unit, f"{k} [{unit}]" if unit else k)
+    return rec
