@@ -1,0 +1,458 @@
+"""Move files: a TOML description of a point-to-point move, turned into an SI :class:`MoveRequest`.
+
+A move file has these tables (only ``[load]`` is required)::
+
+    [load]
+    inertia  = "1.2 kg*cm^2"   # load inertia I_l, including anything rigidly attached (required)
+    distance = "90 deg"        # move distance N_ls (required)
+    time     = "60 ms"         # move time T_s (required)
+
+    [coupling]
+    kinds = ["gear", "gearhead", "direct"]   # which candidates to build (default: all three)
+    ratio = [1, 300]                         # allowed ratio range of the ideal free gear ("gear")
+
+    [drive]
+    voltage_max = "48 V"        # supply limit; without it a motor may not exceed its nominal voltage
+    current_max = "10 A"        # drive peak current limit
+    series_resistance = "none"  # "none" | "auto" | a ratio rho such as 0.5 | a resistance such as "2 ohm"
+
+    [duty]
+    dwell = "140 ms"            # rest after each move (enables the thermal check)
+    ambient = "25 degC"
+
+    [filter]
+    vendor = ["maxon"]          # only these vendors (a string or a list)
+    kind = ["dc", "bldc"]       # only these motor kinds
+    gearhead_kind = ["planetary"]   # only these gearhead kinds
+    max_mass = "500 g"          # motor (+ gearhead) mass limit; unknown masses are left out
+    max_price = 400             # motor price limit (catalogue currency); unknown prices are left out
+    include_flagged = false     # also rank motors whose datasheet failed a consistency check
+
+    [rank]
+    objective = "rated"         # rated | peak | average | time | mass | price
+    top = 15                    # how many to show (0 = all)
+
+Every quantity is a string with a unit (parsed by :mod:`motorsel.units`); a bare number means SI.
+Unknown tables and keys are rejected with a suggestion of the nearest valid one.  Every error is a
+:class:`~motorsel.errors.MoveFileError` naming the file, the line, the table and key and the value.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import re
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from motorsel.core.engine import COUPLINGS, OBJECTIVES, MoveSpec
+from motorsel.errors import MoveFileError, UnitError
+
+#: The valid tables and keys of a move file (order = the order shown in messages).
+SCHEMA: dict[str, tuple[str, ...]] = {
+    "load": ("inertia", "distance", "time"),
+    "coupling": ("kinds", "ratio"),
+    "drive": ("voltage_max", "current_max", "series_resistance"),
+    "duty": ("dwell", "ambient"),
+    "filter": ("vendor", "kind", "gearhead_kind", "max_mass", "max_price", "include_flagged"),
+    "rank": ("objective", "top"),
+}
+REQUIRED: tuple[tuple[str, str], ...] = (("load", "inertia"), ("load", "distance"), ("load", "time"))
+_EXAMPLE = {
+    ("load", "inertia"): 'inertia = "1.2 kg*cm^2"',
+    ("load", "distance"): 'distance = "90 deg"',
+    ("load", "time"): 'time = "60 ms"',
+}
+DEFAULT_TOP = 15
+
+
+@dataclass(frozen=True)
+class CatalogFilter:
+    """Which catalogue rows take part in a ranking (applied before the engine).
+
+    Attributes
+    ----------
+    vendors : tuple of str
+        Keep only motors (and gearheads) of these vendors, compared case-insensitively; empty = all.
+    motor_kinds : tuple of str
+        Keep only motors of these kinds (``"dc"``, ``"bldc"``); empty = all.
+    gearhead_kinds : tuple of str
+        Keep only gearheads of these kinds (``"planetary"``, ``"spur"``, ...); empty = all.
+    max_mass : float or None
+        Mass limit [kg] of the motor, plus the gearhead for gearhead candidates.  Rows whose mass the
+        catalogue does not give are left out when a limit is set.
+    max_price : float or None
+        Motor price limit (catalogue currency).  Rows without a price are left out when a limit is set.
+    """
+
+    vendors: tuple[str, ...] = ()
+    motor_kinds: tuple[str, ...] = ()
+    gearhead_kinds: tuple[str, ...] = ()
+    max_mass: float | None = None
+    max_price: float | None = None
+
+    @property
+    def active(self) -> bool:
+        """True when any filter is set."""
+        return bool(
+            self.vendors
+            or self.motor_kinds
+            or self.gearhead_kinds
+            or self.max_mass is not None
+            or self.max_price is not None
+        )
+
+
+@dataclass(frozen=True)
+class MoveRequest:
+    """Everything a move file says: the engine's :class:`MoveSpec` plus the catalogue filter and display.
+
+    Attributes
+    ----------
+    spec : MoveSpec
+        The move and the drive limits in SI, as the engine takes them.
+    filter : CatalogFilter
+        Which catalogue rows take part.
+    top : int
+        How many ranked candidates to show (0 = all).
+    source : str
+        Where the move came from (file name, or ``"<api>"``), for messages.
+    inputs : dict
+        The values as written in the file (text), for display and the export's inputs sheet.
+    """
+
+    spec: MoveSpec
+    filter: CatalogFilter = field(default_factory=CatalogFilter)
+    top: int = DEFAULT_TOP
+    source: str = "<api>"
+    inputs: Mapping[str, Any] = field(default_factory=dict)
+
+
+# --------------------------------------------------------------------------------------------------
+# Reading
+# --------------------------------------------------------------------------------------------------
+
+
+def load_move(path: str | Path) -> MoveRequest:
+    """Read a move file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML move file.
+
+    Returns
+    -------
+    MoveRequest
+        The move in SI with its filter and display settings.
+
+    Raises
+    ------
+    MoveFileError
+        The file is missing or unreadable, is not TOML, or has a missing, unknown or bad key.
+    """
+    name = str(path)
+    p = Path(path)
+    if not p.is_file():
+        raise MoveFileError(f"move file not found: {name}")
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MoveFileError(f"{name}: cannot read the move file: {exc}") from None
+    return parse_move_text(text, source=name)
+
+
+def parse_move_text(text: str, *, source: str = "<move>") -> MoveRequest:
+    """Parse the text of a move file (see :func:`load_move`); ``source`` names it in error messages."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise MoveFileError(f"{source}: not valid TOML: {exc}") from None
+    return parse_move(data, source=source, lines=_key_lines(text))
+
+
+def parse_move(
+    data: Mapping[str, Any], *, source: str = "<move>", lines: Mapping[tuple[str, str], int] | None = None
+) -> MoveRequest:
+    """Turn the tables of a move file (a dict as ``tomllib`` returns it) into a :class:`MoveRequest`.
+
+    Parameters
+    ----------
+    data : mapping
+        ``{"load": {"inertia": "1.2 kg*cm^2", ...}, ...}``.
+    source : str
+        File name for messages.
+    lines : mapping, optional
+        ``(table, key) -> line number`` for messages (see :func:`parse_move_text`).
+
+    Returns
+    -------
+    MoveRequest
+    """
+    ctx = _Context(source, lines or {})
+    _check_keys(data, ctx)
+    for table, key in REQUIRED:
+        if key not in data.get(table, {}):
+            raise MoveFileError(
+                f"{source}: [{table}] {key} is missing (required; for example: {_EXAMPLE[(table, key)]})"
+            )
+    load = data["load"]
+    coupling = data.get("coupling", {})
+    drive = data.get("drive", {})
+    duty = data.get("duty", {})
+    filt = data.get("filter", {})
+    rank = data.get("rank", {})
+
+    kw: dict[str, Any] = {}
+    kw["load_inertia"] = _positive(load["inertia"], "inertia", ctx.where("load", "inertia"))
+    kw["distance"] = _positive(load["distance"], "angle", ctx.where("load", "distance"))
+    kw["move_time"] = _positive(load["time"], "time", ctx.where("load", "time"))
+    if "kinds" in coupling:
+        kw["kinds"] = parse_kinds(coupling["kinds"], ctx.where("coupling", "kinds"))
+    if "ratio" in coupling:
+        kw["ratio_min"], kw["ratio_max"] = parse_ratio_range(coupling["ratio"], ctx.where("coupling", "ratio"))
+    if "voltage_max" in drive:
+        kw["voltage_max"] = _positive(drive["voltage_max"], "voltage", ctx.where("drive", "voltage_max"))
+    if "current_max" in drive:
+        kw["current_max"] = _positive(drive["current_max"], "current", ctx.where("drive", "current_max"))
+    if "series_resistance" in drive:
+        mode, value = parse_series_resistance(drive["series_resistance"], ctx.where("drive", "series_resistance"))
+        kw["series_resistance"], kw["series_value"] = mode, value
+    if "dwell" in duty:
+        kw["dwell"] = _quantity(duty["dwell"], "time", ctx.where("duty", "dwell"), minimum=0.0)
+    if "ambient" in duty:
+        kw["ambient"] = _positive(duty["ambient"], "temperature", ctx.where("duty", "ambient"))
+    if "objective" in rank:
+        kw["objective"] = parse_objective(rank["objective"], ctx.where("rank", "objective"))
+    if "include_flagged" in filt:
+        kw["include_flagged"] = _bool(filt["include_flagged"], ctx.where("filter", "include_flagged"))
+    top = parse_top(rank["top"], ctx.where("rank", "top")) if "top" in rank else DEFAULT_TOP
+
+    catalog_filter = CatalogFilter(
+        vendors=_strings(filt["vendor"], ctx.where("filter", "vendor")) if "vendor" in filt else (),
+        motor_kinds=_strings(filt["kind"], ctx.where("filter", "kind"), lower=True) if "kind" in filt else (),
+        gearhead_kinds=(
+            _strings(filt["gearhead_kind"], ctx.where("filter", "gearhead_kind"), lower=True)
+            if "gearhead_kind" in filt
+            else ()
+        ),
+        max_mass=_positive(filt["max_mass"], "mass", ctx.where("filter", "max_mass")) if "max_mass" in filt else None,
+        max_price=(
+            _positive(filt["max_price"], "dimensionless", ctx.where("filter", "max_price"))
+            if "max_price" in filt
+            else None
+        ),
+    )
+    inputs = {f"{t}.{k}": v for t, tab in data.items() for k, v in tab.items()}
+    return MoveRequest(spec=MoveSpec(**kw), filter=catalog_filter, top=top, source=source, inputs=inputs)
+
+
+def override(request: MoveRequest, **options: Any) -> MoveRequest:
+    """Apply command-line overrides (already parsed, SI) to a request; ``None`` values are ignored.
+
+    Keys are :class:`MoveSpec` field names, ``top``, or :class:`CatalogFilter` field names.
+    """
+    spec_kw = {k: v for k, v in options.items() if v is not None and k in _SPEC_FIELDS}
+    filt_kw = {k: v for k, v in options.items() if v is not None and k in _FILTER_FIELDS}
+    unknown = set(options) - _SPEC_FIELDS - _FILTER_FIELDS - {"top"}
+    if unknown:
+        raise TypeError(f"unknown override(s): {sorted(unknown)}")
+    top = options.get("top")
+    return dataclasses.replace(
+        request,
+        spec=dataclasses.replace(request.spec, **spec_kw),
+        filter=dataclasses.replace(request.filter, **filt_kw),
+        top=request.top if top is None else top,
+    )
+
+
+_SPEC_FIELDS = frozenset(f.name for f in dataclasses.fields(MoveSpec))
+_FILTER_FIELDS = frozenset(f.name for f in dataclasses.fields(CatalogFilter))
+
+
+# --------------------------------------------------------------------------------------------------
+# Values (also used by the CLI for its overrides, with ``where`` = the option name)
+# --------------------------------------------------------------------------------------------------
+
+
+def parse_kinds(value: Any, where: str) -> tuple[str, ...]:
+    """``"gear"`` or a list of coupling kinds -> a tuple in canonical order, checked against COUPLINGS."""
+    items = _strings(value, where, lower=True)
+    if not items:
+        raise MoveFileError(f"{where}: empty; give one or more of {', '.join(COUPLINGS)}")
+    for item in items:
+        if item not in COUPLINGS:
+            raise MoveFileError(f"{where}: unknown coupling kind {item!r}{_suggest(item, COUPLINGS)}")
+    return tuple(k for k in COUPLINGS if k in items)
+
+
+def parse_ratio_range(value: Any, where: str) -> tuple[float, float]:
+    """``[min, max]`` gear ratio range (dimensionless, ``1 <= ...``, min <= max)."""
+    if not isinstance(value, list | tuple) or len(value) != 2:
+        raise MoveFileError(f"{where} = {value!r}: expected two numbers [min, max], e.g. ratio = [1, 300]")
+    lo = _quantity(value[0], "dimensionless", where)
+    hi = _quantity(value[1], "dimensionless", where)
+    if not (lo > 0 and hi >= lo):
+        raise MoveFileError(f"{where} = {value!r}: expected 0 < min <= max, e.g. ratio = [1, 300]")
+    return lo, hi
+
+
+def parse_series_resistance(value: Any, where: str) -> tuple[str, float]:
+    """``"none"`` | ``"auto"`` | a ratio ``rho >= 0`` | a resistance such as ``"2 ohm"`` -> (mode, value)."""
+    accepted = '"none", "auto", a ratio rho >= 0 such as 0.5, or a resistance such as "2 ohm"'
+    if isinstance(value, bool):
+        raise MoveFileError(f"{where} = {value!r}: expected {accepted}")
+    if isinstance(value, str) and value.strip().lower() in ("none", "auto"):
+        mode = value.strip().lower()
+        return mode, 0.0
+    if isinstance(value, int | float):
+        rho, mode = float(value), "rho"
+    elif isinstance(value, str):
+        try:
+            rho, mode = float(value.strip()), "rho"
+        except ValueError:
+            try:
+                rho, mode = _units().parse_quantity(value, "resistance", where=where), "ohm"
+            except UnitError:
+                raise MoveFileError(f"{where} = {value!r}: expected {accepted}") from None
+    else:
+        raise MoveFileError(f"{where} = {value!r}: expected {accepted}")
+    if not (math.isfinite(rho) and rho >= 0):
+        raise MoveFileError(f"{where} = {value!r}: expected {accepted}")
+    return mode, rho
+
+
+def parse_objective(value: Any, where: str) -> str:
+    """One of :data:`OBJECTIVES`."""
+    if not isinstance(value, str) or value.strip().lower() not in OBJECTIVES:
+        raise MoveFileError(
+            f"{where} = {value!r}: expected one of {', '.join(OBJECTIVES)}{_suggest(str(value), OBJECTIVES)}"
+        )
+    return value.strip().lower()
+
+
+def parse_top(value: Any, where: str) -> int:
+    """A count ``>= 0`` (0 = all)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise MoveFileError(f"{where} = {value!r}: expected a whole number >= 0 (0 = all)")
+    return int(value)
+
+
+def parse_positive_quantity(value: Any, dimension: str, where: str) -> float:
+    """A finite quantity ``> 0`` of ``dimension``, in SI (a bare number is SI)."""
+    return _positive(value, dimension, where)
+
+
+# --------------------------------------------------------------------------------------------------
+# Helpers
+# --------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Context:
+    source: str
+    lines: Mapping[tuple[str, str], int]
+
+    def where(self, table: str, key: str | None = None) -> str:
+        line = self.lines.get((table, key or ""))
+        at = f" line {line}" if line else ""
+        return f"{self.source}{at}: [{table}]" + (f" {key}" if key else "")
+
+
+def _units():
+    from motorsel import units
+
+    return units
+
+
+def _suggest(word: str, choices: Sequence[str]) -> str:
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.5)
+    return f"; did you mean {close[0]!r}?" if close else ""
+
+
+def _check_keys(data: Mapping[str, Any], ctx: _Context) -> None:
+    for table, content in data.items():
+        if table not in SCHEMA:
+            raise MoveFileError(
+                f"{ctx.where(table)}: unknown table{_suggest(table, tuple(SCHEMA))} (valid tables: {', '.join(SCHEMA)})"
+            )
+        if not isinstance(content, dict):
+            raise MoveFileError(f"{ctx.source}: {table} must be a table [{table}], not a value")
+        for key in content:
+            if key not in SCHEMA[table]:
+                raise MoveFileError(
+                    f"{ctx.where(table, key)}: unknown key{_suggest(key, SCHEMA[table])} "
+                    f"(valid keys in [{table}]: {', '.join(SCHEMA[table])})"
+                )
+
+
+def _quantity(value: Any, dimension: str, where: str, *, minimum: float | None = None) -> float:
+    if isinstance(value, bool) or not isinstance(value, str | int | float):
+        raise MoveFileError(f'{where} = {value!r}: expected a quantity with a unit, e.g. "{_example(dimension)}"')
+    try:
+        si = float(_units().parse_quantity(value, dimension, where=where))
+    except UnitError as exc:
+        text = str(exc)
+        detail = text[len(where) + 2 :] if text.startswith(f"{where}: ") else text
+        raise MoveFileError(f"{where} = {value!r}: {detail}") from None
+    if not math.isfinite(si):
+        raise MoveFileError(f"{where} = {value!r}: must be finite")
+    if minimum is not None and si < minimum:
+        raise MoveFileError(f"{where} = {value!r}: must be >= {minimum:g}")
+    return si
+
+
+def _positive(value: Any, dimension: str, where: str) -> float:
+    si = _quantity(value, dimension, where)
+    if not si > 0:
+        raise MoveFileError(f"{where} = {value!r}: must be greater than zero")
+    return si
+
+
+def _example(dimension: str) -> str:
+    return {
+        "inertia": "1.2 kg*cm^2",
+        "angle": "90 deg",
+        "time": "60 ms",
+        "voltage": "48 V",
+        "current": "10 A",
+        "temperature": "25 degC",
+        "mass": "500 g",
+        "resistance": "2 ohm",
+    }.get(dimension, "1")
+
+
+def _bool(value: Any, where: str) -> bool:
+    if not isinstance(value, bool):
+        raise MoveFileError(f"{where} = {value!r}: expected true or false")
+    return value
+
+
+def _strings(value: Any, where: str, *, lower: bool = False) -> tuple[str, ...]:
+    items = [value] if isinstance(value, str) else value
+    if not isinstance(items, list | tuple) or not all(isinstance(v, str) for v in items):
+        raise MoveFileError(f"{where} = {value!r}: expected a string or a list of strings")
+    out = tuple(v.strip().lower() if lower else v.strip() for v in items)
+    return tuple(dict.fromkeys(v for v in out if v))
+
+
+_TABLE_RE = re.compile(r"^\s*\[\s*([A-Za-z0-9_-]+)\s*\]")
+_KEY_RE = re.compile(r"""^\s*(?:"([^"]+)"|'([^']+)'|([A-Za-z0-9_-]+))\s*=""")
+
+
+def _key_lines(text: str) -> dict[tuple[str, str], int]:
+    """Best-effort ``(table, key) -> 1-based line`` map of a TOML text (simple tables only)."""
+    out: dict[tuple[str, str], int] = {}
+    table = ""
+    for n, line in enumerate(text.splitlines(), start=1):
+        if m := _TABLE_RE.match(line):
+            table = m.group(1)
+            out.setdefault((table, ""), n)
+        elif m := _KEY_RE.match(line):
+            key = next(g for g in m.groups() if g)
+            out.setdefault((table, key), n)
+    return out
