@@ -201,7 +201,7 @@ def _positive(name: str, values: FloatArray) -> None:
         raise ValueError(f"{name}: no values given")
     bad = ~(np.isfinite(values) & (values > 0))
     if np.any(bad):
-        raise ValueError(f"{name} must be finite and > 0; got {values[bad][0]!r}")
+        raise ValueError(f"{name} must be finite and > 0; got {float(values[bad][0])!r}")
 
 
 def fig1_data(gammas: ArrayLike = FIG1_GAMMAS, n: int = 401) -> Fig1Data:
@@ -308,7 +308,7 @@ def fig2_data(etas: ArrayLike = FIG2_ETAS, tau_s: ArrayLike | None = None) -> Fi
     e = np.atleast_1d(np.asarray(etas, dtype=np.float64)).ravel()
     _positive("eta", e)
     if np.any(e >= 1.0):
-        raise ValueError(f"eta must be < 1; got {e[e >= 1.0][0]!r}")
+        raise ValueError(f"eta must be < 1; got {float(e[e >= 1.0][0])!r}")
     t = default_tau_s(200, 0.1, 1e3) if tau_s is None else np.atleast_1d(np.asarray(tau_s, dtype=np.float64)).ravel()
     _positive("tau_s", t)
     op = optimum(t, "rated")

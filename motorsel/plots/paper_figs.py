@@ -85,7 +85,8 @@ def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
     tmp = p.with_name(f".{p.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
     try:
         with open(tmp, "xb") as fh:
-            fig.savefig(fh, format=fmt, metadata={"Title": fig.get_suptitle() or None} if fmt == "svg" else None)
+            # no creation date in SVGs: the same data give the same file
+            fig.savefig(fh, format=fmt, metadata={"Date": None} if fmt == "svg" else None)
         os.replace(tmp, p)
     except OSError as exc:
         with contextlib.suppress(OSError):
