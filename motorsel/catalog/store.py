@@ -84,18 +84,43 @@ def store_parsed(
     Raises
     ------
     CatalogError
-        A compatibility key that cannot be resolved (``on_error="abort"``).
+        A duplicate vendor + part number, or a compatibility key that cannot be resolved (``on_error="abort"``).
     DatabaseError
         The database cannot be written.
     """
+    from motorsel.catalog.db import write_transaction
+
+    class _Rollback(Exception):
+        pass
+
+    result: StoreResult | None = None
+    try:
+        with write_transaction(engine) as conn:
+            result = store_in_transaction(conn, parsed, on_error=on_error)
+            sleep = os.environ.get(SLEEP_HOOK_ENV)
+            if sleep:
+                print(f"motorsel-store-hook: sleeping {sleep} s inside the transaction", flush=True)
+                time.sleep(float(sleep))
+            if dry_run:
+                raise _Rollback
+    except _Rollback:
+        assert result is not None
+        result.status = "dry-run"
+        result.batch_id = None
+    assert result is not None
+    return result
+
+
+def store_in_transaction(
+    conn: Connection, parsed: ParsedFile, *, on_error: Literal["abort", "skip"] = "abort"
+) -> StoreResult:
+    """Store ``parsed`` using ``conn``, inside the caller's (write) transaction; see :func:`store_parsed`."""
     from sqlalchemy import select
 
-    from motorsel.catalog.db import write_transaction
     from motorsel.catalog.models import ImportBatch
 
-    file_name = parsed.path.name
     result = StoreResult(
-        file=file_name,
+        file=parsed.path.name,
         sha256=parsed.sha256,
         profile=parsed.profile,
         table=parsed.table,
@@ -104,53 +129,37 @@ def store_parsed(
         n_rows=parsed.n_rows,
         rejected=len(parsed.rejected),
     )
-
-    class _Rollback(Exception):
-        pass
-
-    try:
-        with write_transaction(engine) as conn:
-            seen = conn.execute(
-                select(ImportBatch.id)
-                .where(ImportBatch.sha256 == parsed.sha256, ImportBatch.profile == parsed.profile)
-                .limit(1)
-            ).scalar()
-            if seen is not None:
-                result.status = "unchanged"
-                result.batch_id = int(seen)
-                result.unchanged = len(parsed.records) + len(parsed.compat)
-                return result
-            batch_id = _insert_batch(conn, parsed)
-            result.batch_id = batch_id
-            if parsed.table == "compatibility":
-                _store_compat(conn, parsed, batch_id, result, on_error)
-            else:
-                _store_rows(conn, parsed, batch_id, result)
-            if result.inserted == 0 and result.updated == 0 and result.pairs == 0:
-                result.status = "unchanged"
-            elif result.inserted == 0:
-                result.status = "updated"
-            conn.execute(
-                ImportBatch.__table__.update()
-                .where(ImportBatch.id == batch_id)
-                .values(
-                    n_inserted=result.inserted,
-                    n_updated=result.updated,
-                    n_unchanged=result.unchanged,
-                    n_pairs=result.pairs,
-                    summary={"unresolved": result.unresolved[:1000], "flagged": result.flagged},
-                )
-            )
-            sleep = os.environ.get(SLEEP_HOOK_ENV)
-            if sleep:
-                print(f"motorsel-store-hook: sleeping {sleep} s inside the transaction", flush=True)
-                time.sleep(float(sleep))
-            if dry_run:
-                result.status = "dry-run"
-                result.batch_id = None
-                raise _Rollback
-    except _Rollback:
-        pass
+    seen = conn.execute(
+        select(ImportBatch.id)
+        .where(ImportBatch.sha256 == parsed.sha256, ImportBatch.profile == parsed.profile)
+        .limit(1)
+    ).scalar()
+    if seen is not None:
+        result.status = "unchanged"
+        result.batch_id = int(seen)
+        result.unchanged = len(parsed.records) + len(parsed.compat)
+        return result
+    batch_id = _insert_batch(conn, parsed)
+    result.batch_id = batch_id
+    if parsed.table == "compatibility":
+        _store_compat(conn, parsed, batch_id, result, on_error)
+    else:
+        _store_rows(conn, parsed, batch_id, result)
+    if result.inserted == 0 and result.updated == 0 and result.pairs == 0:
+        result.status = "unchanged"
+    elif result.inserted == 0:
+        result.status = "updated"
+    conn.execute(
+        ImportBatch.__table__.update()
+        .where(ImportBatch.id == batch_id)
+        .values(
+            n_inserted=result.inserted,
+            n_updated=result.updated,
+            n_unchanged=result.unchanged,
+            n_pairs=result.pairs,
+            summary={"unresolved": result.unresolved[:1000], "flagged": result.flagged},
+        )
+    )
     return result
 
 

@@ -1,0 +1,72 @@
+"""Write catalogue rows in the motorsel CSV format (header ``field [unit]``, canonical names, SI values).
+
+The file imports back without a profile: export -> import round-trips every stored value.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING, Literal
+
+from motorsel.catalog.fields import GEARHEAD_FIELDS, MOTOR_FIELDS, Field
+from motorsel.errors import CatalogError
+
+if TYPE_CHECKING:
+    from sqlalchemy.engine import Engine
+
+
+def header_cell(f: Field) -> str:
+    """``name [unit]`` for a physical field, ``name`` for text and dimensionless ones."""
+    return f"{f.name} [{f.si_unit}]" if f.si_unit else f.name
+
+
+def _cell(value: object) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return repr(value)  # shortest text that reads back to the same float
+    return str(value)
+
+
+def export_csv(
+    engine: Engine,
+    path: str | Path,
+    *,
+    table: Literal["motor", "gearhead"] = "motor",
+    vendor: str | None = None,
+) -> int:
+    """Write the motors (or gearheads) of the catalogue to ``path``; returns the number of rows written.
+
+    The file is written to a temporary name and renamed, so a failed export leaves no partial file.
+    """
+    from sqlalchemy import func, select
+
+    from motorsel.catalog.models import Gearhead, Motor
+
+    model = Motor if table == "motor" else Gearhead
+    fields = MOTOR_FIELDS if table == "motor" else GEARHEAD_FIELDS
+    cols = [model.__table__.c[f.name] for f in fields]
+    sel = select(*cols).order_by(model.vendor, model.part_number)
+    if vendor:
+        sel = sel.where(func.lower(model.vendor) == vendor.lower())
+    path = Path(path)
+    with engine.connect() as conn:
+        rows = conn.execute(sel).all()
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent if str(path.parent) else ".")
+    except OSError as exc:
+        raise CatalogError(f"cannot write {path}: {exc.strerror}") from None
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow([header_cell(f) for f in fields])
+            for row in rows:
+                w.writerow([_cell(v) for v in row])
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return len(rows)
