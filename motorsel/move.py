@@ -347,6 +347,11 @@ def parse_positive_quantity(value: Any, dimension: str, where: str) -> float:
     return _positive(value, dimension, where)
 
 
+def parse_nonnegative_quantity(value: Any, dimension: str, where: str) -> float:
+    """A finite quantity ``>= 0`` of ``dimension``, in SI (a bare number is SI)."""
+    return _quantity(value, dimension, where, minimum=0.0)
+
+
 # --------------------------------------------------------------------------------------------------
 # Helpers
 # --------------------------------------------------------------------------------------------------

@@ -1,8 +1,299 @@
-"""`motorsel rank` (work in progress)."""
+"""``motorsel rank MOVE.toml``: every motor and motor + gearhead of the catalogue, ranked for one move.
+
+Only typer (and the light ``_common``) at module level; the library, numpy and rich come in inside the
+command so that ``motorsel --help`` stays fast.
+"""
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
 
-def rank_command() -> None:
-    """Rank motors for a move (not yet implemented)."""
-    raise SystemExit("not implemented")
+import typer
+
+from motorsel.cli._common import DbOption, JsonOption, cli_errors, console, err_console, print_json
+
+if TYPE_CHECKING:
+    from motorsel.selection import RankResult
+
+RANK_HELP = """Rank every motor, motor + gearhead and direct-coupled motor of the catalogue for one move.
+
+MOVE is a TOML move file ([load] inertia, distance, time; optional [coupling], [drive], [duty], [filter],
+[rank]); see data/examples/.  Command-line options override the file.  Values with units are quoted
+text such as "48 V"; a bare number is SI.
+
+Example: motorsel rank data/examples/pick_and_place.toml --top 10 --voltage-max "24 V"
+"""
+
+
+@cli_errors
+def rank_command(
+    move_file: Annotated[Path, typer.Argument(metavar="MOVE.toml", help="The move file (TOML).", show_default=False)],
+    top: Annotated[
+        int | None, typer.Option("--top", "-n", help="Show the best N (0 = all; default: the file's, else 15).")
+    ] = None,
+    objective: Annotated[
+        str | None,
+        typer.Option("--objective", help="rated | peak | average | time | mass | price (default: the file's)."),
+    ] = None,
+    include_infeasible: Annotated[
+        bool, typer.Option("--include-infeasible", help="Also list rejected candidates, with their reasons.")
+    ] = False,
+    include_flagged: Annotated[
+        bool, typer.Option("--include-flagged", help="Also rank motors whose datasheet failed a consistency check.")
+    ] = False,
+    voltage_max: Annotated[
+        str | None, typer.Option("--voltage-max", help='Supply voltage limit, e.g. "48 V".', show_default=False)
+    ] = None,
+    current_max: Annotated[
+        str | None, typer.Option("--current-max", help='Drive peak current limit, e.g. "10 A".', show_default=False)
+    ] = None,
+    series_resistance: Annotated[
+        str | None,
+        typer.Option(
+            "--series-resistance",
+            help='none | auto | a ratio rho such as 0.5 | a resistance such as "2 ohm".',
+            show_default=False,
+        ),
+    ] = None,
+    kinds: Annotated[
+        str | None,
+        typer.Option("--kinds", help="Couplings, comma-separated: gear,gearhead,direct.", show_default=False),
+    ] = None,
+    vendor: Annotated[
+        str | None, typer.Option("--vendor", help="Only these vendors, comma-separated.", show_default=False)
+    ] = None,
+    dwell: Annotated[
+        str | None,
+        typer.Option("--dwell", help='Rest after each move, e.g. "140 ms" (thermal check).', show_default=False),
+    ] = None,
+    db: DbOption = None,
+    as_json: JsonOption = False,
+    export_file: Annotated[
+        Path | None,
+        typer.Option("--export", help="Also write the ranking to FILE (.xlsx, .csv or .json).", metavar="FILE"),
+    ] = None,
+) -> None:
+    from motorsel import move as mv
+    from motorsel.selection import load_catalog, rank
+
+    request = mv.load_move(move_file)
+    opts: dict[str, Any] = {}
+    if top is not None:
+        opts["top"] = mv.parse_top(top, "--top")
+    if objective is not None:
+        opts["objective"] = mv.parse_objective(objective, "--objective")
+    if include_flagged:
+        opts["include_flagged"] = True
+    if voltage_max is not None:
+        opts["voltage_max"] = mv.parse_positive_quantity(voltage_max, "voltage", "--voltage-max")
+    if current_max is not None:
+        opts["current_max"] = mv.parse_positive_quantity(current_max, "current", "--current-max")
+    if series_resistance is not None:
+        mode, value = mv.parse_series_resistance(series_resistance, "--series-resistance")
+        opts["series_resistance"], opts["series_value"] = mode, value
+    if kinds is not None:
+        opts["kinds"] = mv.parse_kinds(_split(kinds), "--kinds")
+    if vendor is not None:
+        opts["vendors"] = tuple(_split(vendor))
+    if dwell is not None:
+        opts["dwell"] = mv.parse_nonnegative_quantity(dwell, "time", "--dwell")
+    request = mv.override(request, **opts)
+    if export_file is not None:
+        from motorsel.export import check_target
+
+        check_target(export_file)
+
+    catalog = load_catalog(db, progress=True)
+    result = rank(request, catalog, include_infeasible=include_infeasible)
+
+    if export_file is not None:
+        from motorsel.export import export
+
+        written = export(result, export_file)
+        err_console().print(f"wrote {written}", soft_wrap=True)
+    if as_json:
+        print_json(result.to_json_dict())
+    else:
+        render(result)
+
+
+def _split(text: str) -> list[str]:
+    return [t.strip() for t in text.split(",") if t.strip()]
+
+
+# --------------------------------------------------------------------------------------------------
+# The table
+# --------------------------------------------------------------------------------------------------
+
+
+def render(result: RankResult) -> None:
+    """Print the header (the move and P_l), the ranked table and the footer (counts, reasons)."""
+    from rich.console import Console
+    from rich.table import Table
+
+    out = console()
+    if not out.is_terminal:  # piped or captured: do not squeeze the table into 80 columns
+        out = Console(highlight=False, width=max(out.width, 180))
+    out.print(header_text(result), soft_wrap=True)
+    idx = result.indices()
+    if len(idx):
+        with_reasons = bool(result.include_infeasible and not result.engine.feasible[idx].all())
+        table = Table(show_header=True, header_style="bold", pad_edge=False, show_lines=with_reasons)
+        for name, justify in _COLUMNS + ((("rejected because", "left"),) if with_reasons else ()):
+            table.add_column(name, justify=justify, overflow="fold")
+        for row in table_rows(result, idx, with_reasons=with_reasons):
+            table.add_row(*row)
+        out.print(table)
+    else:
+        out.print("[bold]No candidate makes this move within the limits.[/] Try --include-infeasible to see why.")
+    out.print(footer_text(result), soft_wrap=True)
+
+
+_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("#", "right"),
+    ("motor", "left"),
+    ("coupling", "left"),
+    ("eta", "right"),
+    ("fit", "right"),
+    ("tau_s", "right"),
+    ("T_m\nms", "right"),
+    ("P_m\nW", "right"),
+    ("supply\nV", "right"),
+    ("I peak\nA", "right"),
+    ("heat\nW", "right"),
+    ("T min\nms", "right"),
+    ("margin", "right"),
+)
+
+
+def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> list[list[str]]:
+    """The table cells (human units: ms, W, V, A) for candidates ``idx`` (engine indices)."""
+    from rich.markup import escape as e
+
+    cols = result.columns(idx)
+    rows = []
+    for i in range(len(idx)):
+        c = {k: v[i] for k, v in cols.items()}
+        motor = f"{e(c['vendor'])} {e(c['part_number'])}\n[dim]{e(_short(c['name']))}[/]"
+        if c["coupling"] == "gear":
+            coupling = f"ideal gear {_g(c['gear_ratio'])}:1"
+        elif c["coupling"] == "gearhead":
+            gh = f"{e(c['gearhead_vendor'])} {e(c['gearhead_part_number'])}"
+            coupling = f"{gh}\n[dim]{e(c['gearhead_kind'] or 'gearhead')}[/] {_g(c['gear_ratio'])}:1"
+        else:
+            coupling = "direct"
+        if c["rho"] > 0:
+            coupling += f"\n+ {_g(c['series_resistance'])} Ω (rho {_g(c['rho'])})"
+        rank = str(c["rank"]) if c["rank"] is not None else "[red]✗[/]"
+        margin = f"{100 * c['margin']:.0f}%"
+        row = [
+            rank,
+            motor,
+            coupling,
+            f"{c['eta']:.3f}",
+            f"{c['fit']:.3g}",
+            _g(c["tau_s"]),
+            _g(1e3 * c["T_m"]),
+            _g(c["P_m"]),
+            _g(c["voltage"]),
+            _g(c["peak_current"]),
+            _g(c["motor_dissipation_avg"]),
+            _g(1e3 * c["min_move_time"]),
+            margin if c["feasible"] else f"[red]{margin}[/]",
+        ]
+        if with_reasons:
+            row.append("[red]" + e("\n".join(c["reasons"])) + "[/]")
+        rows.append(row)
+    return rows
+
+
+def header_text(result: RankResult) -> str:
+    """One paragraph restating the move, the limits and P_l."""
+    import math
+
+    from rich.markup import escape
+
+    m = result.move
+    req = result.request
+    written = req.inputs
+    inertia = written.get("load.inertia", f"{m.load_inertia:.4g} kg*m^2")
+    distance = written.get("load.distance", f"{m.distance:.4g} rad")
+    time = written.get("load.time", f"{m.move_time * 1e3:.4g} ms")
+    parts = [
+        f"[bold]Move[/] ({escape(req.source)}): load inertia {inertia} ({m.load_inertia:.4g} kg·m²), "
+        f"distance {distance} ({m.distance:.4g} rad = {math.degrees(m.distance):.4g}°), in {time} "
+        f"({m.move_time * 1e3:.4g} ms); load power P_l = {_g(result.load_power)} W.",
+    ]
+    limits = [f"supply ≤ {_g(m.voltage_max)} V" if m.voltage_max else "supply ≤ each motor's nominal voltage"]
+    if m.current_max:
+        limits.append(f"peak current ≤ {_g(m.current_max)} A")
+    if m.series_resistance == "auto":
+        limits.append("series resistance: auto")
+    elif m.series_resistance == "rho":
+        limits.append(f"series resistance rho = {_g(m.series_value)}")
+    elif m.series_resistance == "ohm":
+        limits.append(f"series resistance {_g(m.series_value)} Ω")
+    if m.dwell is not None:
+        limits.append(f"dwell {_g(m.dwell * 1e3)} ms at {m.ambient - 273.15:.4g} °C")
+    parts.append(
+        f"Couplings {', '.join(m.kinds)} (free gear {_g(m.ratio_min)}..{_g(m.ratio_max)}); "
+        + "; ".join(limits)
+        + f"; objective [bold]{m.objective}[/]."
+    )
+    return "\n".join(parts)
+
+
+def footer_text(result: RankResult) -> str:
+    """Counts of candidates evaluated, feasible and rejected by reason."""
+    import numpy as np
+    from rich.markup import escape
+
+    from motorsel.core.engine import COUPLINGS
+
+    r = result.engine
+    per_kind = ", ".join(
+        f"{k} {int(np.count_nonzero(r.coupling == i))}" for i, k in enumerate(COUPLINGS) if k in result.move.kinds
+    )
+    shown = len(result.indices())
+    lines = [
+        f"{result.evaluated} candidates evaluated ({per_kind}); {result.feasible} feasible; {shown} shown"
+        + ("" if result.top == 0 else f" (--top {result.top}; 0 = all)")
+        + "."
+    ]
+    rejected = result.rejected_by_reason()
+    if rejected:
+        lines.append("Rejected: " + "; ".join(f"{reason}: {n}" for reason, n in rejected.items()) + ".")
+    unchecked = result.unchecked_by_reason()
+    if unchecked:
+        lines.append(
+            "Not checked (catalogue lacks the data): "
+            + "; ".join(f"{escape(k)}: {n}" for k, n in unchecked.items())
+            + "."
+        )
+    left = {k: n for k, n in result.filtered_out.items() if n}
+    if left:
+        lines.append("Left out by \\[filter]: " + ", ".join(f"{n} {k}" for k, n in left.items()) + ".")
+    return "\n".join(lines)
+
+
+def _short(name: str, limit: int = 40) -> str:
+    name = " ".join(str(name).split())
+    return name if len(name) <= limit else name[: limit - 1] + "…"
+
+
+def _g(x: float | None) -> str:
+    import math
+
+    if x is None or not math.isfinite(x):
+        return "–"
+    if x == 0:
+        return "0"
+    a = abs(x)
+    if a >= 1000:
+        return f"{x:,.0f}".replace(",", " ")
+    if a >= 100:
+        return f"{x:.0f}"
+    if a >= 0.01:
+        return f"{x:.3g}"
+    return f"{x:.2e}"

@@ -1,0 +1,264 @@
+"""Write a ranking to a file: ``.xlsx``, ``.csv`` or ``.json`` (chosen by the suffix).
+
+* ``.xlsx``: sheet ``move`` (the inputs as written and in SI, the load power and the candidate counts) and
+  sheet ``candidates`` (one row per listed candidate, SI, the unit in each header such as ``T_m [s]``),
+  frozen header row, column widths from the contents.
+* ``.csv``: the candidates sheet (UTF-8, header ``key [unit]``).
+* ``.json``: the same document as ``motorsel rank --json``.
+
+Catalogue text can start with ``=``, ``+``, ``-`` or ``@`` (or a tab / carriage return), which a spreadsheet
+would run as a formula.  In ``.xlsx`` such cells are written as typed text with Excel's quote prefix (the
+text is kept unchanged and never evaluated); in ``.csv`` they get a leading apostrophe (the OWASP advice,
+since CSV has no cell types).  The file is written to a temporary name beside the target and renamed,
+so a failed export leaves no half-written file.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from motorsel.errors import InputError
+
+if TYPE_CHECKING:
+    from motorsel.selection import RankResult
+
+FORMULA_PREFIXES: tuple[str, ...] = ("=", "+", "-", "@", "\t", "\r")
+SUFFIXES: tuple[str, ...] = (".xlsx", ".csv", ".json")
+
+
+def export(result: RankResult, path: str | Path) -> Path:
+    """Write ``result`` to ``path``; the format follows the suffix (``.xlsx``, ``.csv``, ``.json``).
+
+    Parameters
+    ----------
+    result : RankResult
+        The ranking (its listed candidates are written, see ``RankResult.indices``).
+    path : str or Path
+        Target file; its directory must exist.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    InputError
+        Unknown suffix, or the file cannot be written.
+    """
+    target = check_target(path)
+    writers: dict[str, Callable[[RankResult, Path], None]] = {
+        ".xlsx": write_xlsx,
+        ".csv": write_csv,
+        ".json": write_json,
+    }
+    writers[target.suffix.lower()](result, target)
+    return target
+
+
+def check_target(path: str | Path) -> Path:
+    """Check an export target before any work is done: a known suffix and an existing directory.
+
+    Raises
+    ------
+    InputError
+        Naming the file and what would be accepted.
+    """
+    target = Path(path)
+    if target.suffix.lower() not in SUFFIXES:
+        shown = target.suffix or "(none)"
+        raise InputError(f"--export {path}: unknown file type {shown}; use a name ending in {', '.join(SUFFIXES)}")
+    if target.is_dir():
+        raise InputError(f"--export {path}: is a directory; give a file name ending in {', '.join(SUFFIXES)}")
+    if not target.parent.is_dir():
+        raise InputError(f"--export {path}: directory {target.parent} does not exist")
+    return target
+
+
+def neutralise(value: Any) -> Any:
+    """A text value made safe for CSV: a leading apostrophe if it starts like a formula; others unchanged."""
+    if isinstance(value, str) and value.startswith(FORMULA_PREFIXES):
+        return "'" + value
+    return value
+
+
+def is_formula_like(value: Any) -> bool:
+    """True for text that a spreadsheet would treat as a formula."""
+    return isinstance(value, str) and value.startswith(FORMULA_PREFIXES)
+
+
+# --------------------------------------------------------------------------------------------------
+# Table contents
+# --------------------------------------------------------------------------------------------------
+
+
+def candidate_table(result: RankResult) -> tuple[list[str], list[list[Any]]]:
+    """Header (``key [unit]``) and rows (SI; lists joined with ``"; "``, non-finite floats as None)."""
+    from motorsel.selection import UNITS
+
+    cols = result.columns(result.indices())
+    header = [f"{k} [{UNITS[k]}]" if UNITS.get(k) else k for k in cols]
+    rows = []
+    for row in zip(*cols.values(), strict=True):
+        rows.append([_cell(v) for v in row])
+    return header, rows
+
+
+def move_table(result: RankResult) -> list[list[Any]]:
+    """Rows ``[key, as written, SI value, SI unit]`` describing the move and the run."""
+    req = result.request
+    spec = result.move
+    rows: list[list[Any]] = [["key", "as written", "SI value", "SI unit"]]
+    rows.append(["source", req.source, None, ""])
+    si = [
+        ("load.inertia", spec.load_inertia, "kg*m**2"),
+        ("load.distance", spec.distance, "rad"),
+        ("load.time", spec.move_time, "s"),
+        ("coupling.kinds", ", ".join(spec.kinds), ""),
+        ("coupling.ratio", f"{spec.ratio_min:g} .. {spec.ratio_max:g}", ""),
+        ("drive.voltage_max", spec.voltage_max, "V"),
+        ("drive.current_max", spec.current_max, "A"),
+        ("drive.series_resistance", _series_text(spec.series_resistance, spec.series_value), ""),
+        ("duty.dwell", spec.dwell, "s"),
+        ("duty.ambient", spec.ambient, "K"),
+        ("rank.objective", spec.objective, ""),
+        ("rank.top", req.top, ""),
+        ("filter.include_flagged", spec.include_flagged, ""),
+    ]
+    f = req.filter
+    si += [
+        ("filter.vendor", ", ".join(f.vendors), ""),
+        ("filter.kind", ", ".join(f.motor_kinds), ""),
+        ("filter.gearhead_kind", ", ".join(f.gearhead_kinds), ""),
+        ("filter.max_mass", f.max_mass, "kg"),
+        ("filter.max_price", f.max_price, ""),
+    ]
+    for key, value, unit in si:
+        written = req.inputs.get(key)
+        rows.append([key, None if written is None else str(written), _cell(value), unit if value is not None else ""])
+    rows.append(["load power P_l", None, result.load_power, "W"])
+    rows.append(["candidates evaluated", None, result.evaluated, ""])
+    rows.append(["candidates feasible", None, result.feasible, ""])
+    for reason, n in result.rejected_by_reason().items():
+        rows.append([f"rejected: {reason}", None, n, ""])
+    for part, n in result.filtered_out.items():
+        if n:
+            rows.append([f"left out by [filter]: {part}", None, n, ""])
+    return rows
+
+
+def finite(obj: Any) -> Any:
+    """``obj`` with every non-finite float replaced by None, recursively (JSON has no infinity)."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: finite(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [finite(v) for v in obj]
+    return obj
+
+
+def _series_text(mode: str, value: float) -> str:
+    if mode == "rho":
+        return f"rho = {value:g}"
+    if mode == "ohm":
+        return f"{value:g} ohm"
+    return mode
+
+
+def _cell(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, list | tuple):
+        return "; ".join(str(v) for v in value)
+    return value
+
+
+# --------------------------------------------------------------------------------------------------
+# Writers
+# --------------------------------------------------------------------------------------------------
+
+
+@contextmanager
+def _atomic(path: Path, mode: str = "w", **kw: Any) -> Iterator[Any]:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    os.close(fd)
+    try:
+        if mode == "path":
+            yield Path(tmp)
+        else:
+            with open(tmp, mode, **kw) as fh:
+                yield fh
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_json(result: RankResult, path: Path) -> None:
+    """The ``motorsel rank --json`` document (non-finite floats as ``null``)."""
+    with _atomic(path, "w", encoding="utf-8") as fh:
+        json.dump(finite(result.to_json_dict()), fh, indent=2, allow_nan=False)
+        fh.write("\n")
+
+
+def write_csv(result: RankResult, path: Path) -> None:
+    """The candidates, one row each (UTF-8, ``key [unit]`` headers, formula-like text neutralised)."""
+    import csv
+
+    header, rows = candidate_table(result)
+    with _atomic(path, "w", encoding="utf-8", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        for row in rows:
+            w.writerow(["" if v is None else neutralise(v) for v in row])
+
+
+def write_xlsx(result: RankResult, path: Path) -> None:
+    """Two sheets, ``move`` and ``candidates``; frozen header rows; widths from the contents."""
+    from openpyxl import Workbook
+    from openpyxl.styles import Font
+
+    wb = Workbook()
+    ws_move = wb.active
+    ws_move.title = "move"
+    _fill(ws_move, move_table(result))
+    ws_c = wb.create_sheet("candidates")
+    header, rows = candidate_table(result)
+    _fill(ws_c, [header, *rows])
+    for ws in (ws_move, ws_c):
+        ws.freeze_panes = "A2"
+        for cell in ws[1]:
+            cell.font = Font(bold=True)
+    with _atomic(path, "path") as tmp:
+        wb.save(tmp)
+
+
+def _fill(ws: Any, rows: list[list[Any]]) -> None:
+    widths: dict[int, int] = {}
+    for r, row in enumerate(rows, start=1):
+        for c, value in enumerate(row, start=1):
+            cell = ws.cell(row=r, column=c)
+            cell.value = value
+            if isinstance(value, str):
+                # typed text: openpyxl would otherwise store "=..." as a formula
+                cell.data_type = "s"
+                if is_formula_like(value):
+                    cell.quotePrefix = True
+            if isinstance(value, float):
+                cell.number_format = "0.000E+00" if value and not 1e-3 <= abs(value) < 1e6 else "0.0000"
+                text_len = 10
+            else:
+                text_len = len(str(value)) if value is not None else 0
+            widths[c] = max(widths.get(c, 0), text_len)
+    from openpyxl.utils import get_column_letter
+
+    for c, w in widths.items():
+        ws.column_dimensions[get_column_letter(c)].width = min(max(w + 2, 8), 50)

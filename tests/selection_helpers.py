@@ -1,0 +1,105 @@
+"""A small catalogue for the selection / CLI / export tests, typed from the bundled datasheets.
+
+Motors from ``/work/shared/datasheets/maxon_web_2019_ekrimsk.csv`` (rows 597974 EC 90 flat, 148867 RE 40,
+110045 A-max 16), gearheads from ``mgdb_maxon_gearboxes.csv`` (GP 42 C rows 203113, 203115, 203120,
+203130, which ``mgdb_maxon_compatibility.csv`` lists as compatible with the RE 40 148867), converted to SI
+by hand.  One extra fake motor, a copy of the A-max 16 with a formula-like name and vendor text, is
+flagged: it checks that exports neutralise such cells and that flagged motors stay out by default.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from motorsel.core.catalog_arrays import CatalogArrays, GearheadPairArrays, MotorArrays
+
+RPM = 2.0 * math.pi / 60.0
+GCM2 = 1e-7  # kg m^2 per g cm^2
+
+# vendor, part, name, kind, V_n [V], N0 [rpm], stall torque [mNm], R [ohm], inertia [gcm2], k_t [mNm/A],
+# stall current [A], max speed [rpm], nominal torque [mNm], nominal current [A], Rth wh, Rth ha [K/W],
+# T max winding [degC], T_m [ms], mass [g], price, flagged
+_MOTORS = [
+    ("maxon", "597974", "EC 90 flat Ø90 mm, brushless, 600 W", "bldc", 30, 2080, 14600, 0.28, 5100, 136, 107,
+     5000, 1560, 10.5, 0.848, 0.867, 125, 7.72, 980, 218.82, False),
+    ("maxon", "148867", "RE 40 Ø40 mm, Graphite Brushes, 150 Watt", "dc", 24, 7580, 2420, 0.299, 142, 30.2, 80.2,
+     12000, 177, 6, 1.93, 4.65, 155, 4.67, 480, 347.73, False),
+    ("maxon", "110045", "A-max 16 Ø16 mm, Precious Metal Brushes CLL, 2 Watt", "dc", 12, 12300, 4.77, 23.1, 0.849,
+     9.17, 0.52, 19000, 2.17, 0.243, 5.5, 29.8, 85, 23.3, 21, 39.18, False),
+    ("=HYPERLINK(\"x\")", "@SUM(1+1)", "-cmd|' /C calc'!A0", "dc", 12, 12300, 4.77, 23.1, 0.849,
+     9.17, 0.52, 19000, 2.17, 0.243, 5.5, 29.8, 85, 23.3, 21, float("nan"), True),
+]  # fmt: skip
+
+# gearhead part, kind, ratio, inertia [kg m^2], efficiency, max intermittent torque [N m], max cont. [N m], mass [kg]
+_GEARHEADS = [
+    ("203113", "planetary", 3.5, 1.4e-06, 0.9, 4.5, 3.0, 0.26),
+    ("203115", "planetary", 12.25, 1.5e-06, 0.81, 11.3, 7.5, 0.36),
+    ("203120", "planetary", 42.875, 1.5e-06, 0.72, 22.0, 15.0, 0.46),
+    ("203130", "planetary", 185.791666666667, 1.5e-06, 0.64, 22.0, 15.0, 0.56),
+]
+
+
+def small_catalog() -> CatalogArrays:
+    """Four motors (one flagged) and four RE 40 + GP 42 C pairs, SI."""
+    rows = list(zip(*_MOTORS, strict=True))
+    f = lambda i, scale=1.0: np.asarray(rows[i], dtype=float) * scale  # noqa: E731
+    o = lambda i: np.asarray(rows[i], dtype=object)  # noqa: E731
+    motors = MotorArrays(
+        id=np.arange(1, len(_MOTORS) + 1, dtype=np.int64),
+        vendor=o(0),
+        part_number=o(1),
+        name=o(2),
+        kind=o(3),
+        nominal_voltage=f(4),
+        no_load_speed=f(5, RPM),
+        stall_torque=f(6, 1e-3),
+        terminal_resistance=f(7),
+        rotor_inertia=f(8, GCM2),
+        torque_constant=f(9, 1e-3),
+        stall_current=f(10),
+        max_speed=f(11, RPM),
+        nominal_torque=f(12, 1e-3),
+        nominal_current=f(13),
+        thermal_resistance_winding_housing=f(14),
+        thermal_resistance_housing_ambient=f(15),
+        max_winding_temperature=f(16) + 273.15,
+        mechanical_time_constant=f(17, 1e-3),
+        mass=f(18, 1e-3),
+        price=f(19),
+        flagged=np.asarray(rows[20], dtype=bool),
+    )
+    g = list(zip(*_GEARHEADS, strict=True))
+    n = len(_GEARHEADS)
+    pairs = GearheadPairArrays(
+        motor_index=np.full(n, 1, dtype=np.int64),
+        gearhead_id=np.arange(101, 101 + n, dtype=np.int64),
+        vendor=np.asarray(["maxon"] * n, dtype=object),
+        part_number=np.asarray(g[0], dtype=object),
+        kind=np.asarray(g[1], dtype=object),
+        ratio=np.asarray(g[2], dtype=float),
+        inertia=np.asarray(g[3], dtype=float),
+        efficiency=np.asarray(g[4], dtype=float),
+        max_intermittent_torque=np.asarray(g[5], dtype=float),
+        max_continuous_torque=np.asarray(g[6], dtype=float),
+        mass=np.asarray(g[7], dtype=float),
+    )
+    return CatalogArrays(motors=motors, pairs=pairs)
+
+
+MOVE_TOML = """\
+# a small pick-and-place style move for the tests
+[load]
+inertia = "1.2 kg*cm^2"
+distance = "90 deg"
+time = "60 ms"
+
+[drive]
+voltage_max = "48 V"
+current_max = "10 A"
+
+[rank]
+objective = "rated"
+top = 15
+"""
