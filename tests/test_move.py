@@ -1,0 +1,214 @@
+"""Move files: SI values from quantities with units, defaults, and the exact error a user sees."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from motorsel.errors import InputError, MoveFileError
+from motorsel.move import load_move, override, parse_move, parse_move_text
+
+FULL = """\
+[load]
+inertia  = "1.2 kg*cm^2"
+distance = "90 deg"
+time     = "60 ms"
+
+[coupling]
+kinds = ["direct", "gear"]
+ratio = [2, 50]
+
+[drive]
+voltage_max = "48 V"
+current_max = "10 A"
+series_resistance = "2 ohm"
+
+[duty]
+dwell = "140 ms"
+ambient = "40 degC"
+
+[filter]
+vendor = "maxon"
+kind = ["DC"]
+gearhead_kind = "planetary"
+max_mass = "500 g"
+max_price = 400
+include_flagged = true
+
+[rank]
+objective = "average"
+top = 5
+"""
+
+
+def _write(tmp_path: Path, text: str, name: str = "move.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return p
+
+
+def test_full_file_in_si(tmp_path: Path) -> None:
+    req = load_move(_write(tmp_path, FULL))
+    s = req.spec
+    # hand conversions: 1 kg cm^2 = 1e-4 kg m^2; 90 deg = pi/2; 40 degC = 313.15 K
+    assert s.load_inertia == pytest.approx(1.2e-4, rel=1e-12)
+    assert s.distance == pytest.approx(math.pi / 2, rel=1e-12)
+    assert s.move_time == pytest.approx(0.060, rel=1e-12)
+    assert s.kinds == ("gear", "direct")  # canonical order
+    assert (s.ratio_min, s.ratio_max) == (2.0, 50.0)
+    assert s.voltage_max == pytest.approx(48.0)
+    assert s.current_max == pytest.approx(10.0)
+    assert (s.series_resistance, s.series_value) == ("ohm", pytest.approx(2.0))
+    assert s.dwell == pytest.approx(0.140)
+    assert s.ambient == pytest.approx(313.15)
+    assert s.objective == "average"
+    assert s.include_flagged is True
+    f = req.filter
+    assert f.vendors == ("maxon",)
+    assert f.motor_kinds == ("dc",)
+    assert f.gearhead_kinds == ("planetary",)
+    assert f.max_mass == pytest.approx(0.5)
+    assert f.max_price == pytest.approx(400.0)
+    assert req.top == 5
+    assert req.inputs["load.inertia"] == "1.2 kg*cm^2"
+
+
+def test_minimal_file_defaults_and_bare_numbers_are_si(tmp_path: Path) -> None:
+    req = load_move(_write(tmp_path, "[load]\ninertia = 2e-5\ndistance = 3.0\ntime = 0.1\n"))
+    s = req.spec
+    assert (s.load_inertia, s.distance, s.move_time) == (2e-5, 3.0, 0.1)
+    assert s.kinds == ("gear", "gearhead", "direct")
+    assert (s.ratio_min, s.ratio_max) == (1.0, 300.0)
+    assert s.voltage_max is None and s.current_max is None and s.dwell is None
+    assert s.series_resistance == "none"
+    assert s.objective == "rated"
+    assert req.top == 15
+    assert not req.filter.active
+
+
+@pytest.mark.parametrize(
+    ("text", "mode", "value"),
+    [('"none"', "none", 0.0), ('"AUTO"', "auto", 0.0), ("0.5", "rho", 0.5), ('"0.25"', "rho", 0.25),
+     ('"2 ohm"', "ohm", 2.0), ('"500 mΩ"', "ohm", 0.5), ("0", "rho", 0.0)],
+)  # fmt: skip
+def test_series_resistance_forms(text: str, mode: str, value: float) -> None:
+    req = parse_move_text(f'[load]\ninertia = 1\ndistance = 1\ntime = 1\n[drive]\nseries_resistance = {text}\n')
+    assert req.spec.series_resistance == mode
+    assert req.spec.series_value == pytest.approx(value)
+
+
+def test_revolutions_and_other_units() -> None:
+    req = parse_move_text('[load]\ninertia = "3 g*cm^2"\ndistance = "2 rev"\ntime = "1.5 s"\n')
+    assert req.spec.distance == pytest.approx(4 * math.pi)
+    assert req.spec.load_inertia == pytest.approx(3e-7)
+
+
+# --------------------------------------------------------------------------------------------------
+# Errors: exact text
+# --------------------------------------------------------------------------------------------------
+
+BASE = '[load]\ninertia = "1.2 kg*cm^2"\ndistance = "90 deg"\ntime = "60 ms"\n'
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            BASE.replace("inertia", "inertai"),
+            "m.toml line 2: [load] inertai: unknown key; did you mean 'inertia'? "
+            "(valid keys in [load]: inertia, distance, time)",
+        ),
+        (
+            BASE + "[drive]\nvoltage_mx = 24\n",
+            "m.toml line 6: [drive] voltage_mx: unknown key; did you mean 'voltage_max'? "
+            "(valid keys in [drive]: voltage_max, current_max, series_resistance)",
+        ),
+        (
+            BASE + "[dutty]\ndwell = 1\n",
+            "m.toml line 5: [dutty]: unknown table; did you mean 'duty'? "
+            "(valid tables: load, coupling, drive, duty, filter, rank)",
+        ),
+        (
+            BASE.replace('"1.2 kg*cm^2"', '"1.2 kg"'),
+            "m.toml line 2: [load] inertia = '1.2 kg': unit 'kg' is of the wrong dimension ([mass]); "
+            "expected a unit of inertia such as kg·m², gcm², oz-in-s²",
+        ),
+        (
+            BASE.replace('"60 ms"', '"60 mm"'),
+            "m.toml line 4: [load] time = '60 mm': unit 'mm' is of the wrong dimension ([length]); "
+            "expected a unit of time such as s, ms",
+        ),
+        (
+            BASE.replace('time = "60 ms"\n', ""),
+            'm.toml: [load] time is missing (required; for example: time = "60 ms")',
+        ),
+        (
+            "[rank]\ntop = 3\n",
+            'm.toml: [load] inertia is missing (required; for example: inertia = "1.2 kg*cm^2")',
+        ),
+        (
+            BASE.replace('"90 deg"', '"-90 deg"'),
+            "m.toml line 3: [load] distance = '-90 deg': must be greater than zero",
+        ),
+        (
+            BASE + "[drive]\nseries_resistance = \"2 V\"\n",
+            "m.toml line 6: [drive] series_resistance = '2 V': expected \"none\", \"auto\", "
+            'a ratio rho >= 0 such as 0.5, or a resistance such as "2 ohm"',
+        ),
+        (
+            BASE + "[rank]\nobjective = \"rate\"\n",
+            "m.toml line 6: [rank] objective = 'rate': expected one of rated, peak, average, time, mass, price; "
+            "did you mean 'rated'?",
+        ),
+        (
+            BASE + "[rank]\ntop = -1\n",
+            "m.toml line 6: [rank] top = -1: expected a whole number >= 0 (0 = all)",
+        ),
+        (
+            BASE + "[coupling]\nkinds = [\"gears\"]\n",
+            "m.toml line 6: [coupling] kinds: unknown coupling kind 'gears'; did you mean 'gear'?",
+        ),
+        (
+            BASE + "[coupling]\nratio = [10, 2]\n",
+            "m.toml line 6: [coupling] ratio = [10, 2]: expected 0 < min <= max, e.g. ratio = [1, 300]",
+        ),
+        (
+            BASE + "[filter]\ninclude_flagged = \"yes\"\n",
+            "m.toml line 6: [filter] include_flagged = 'yes': expected true or false",
+        ),
+        (
+            "[load\ninertia = 1\n",
+            "m.toml: not valid TOML: Expected ']' at the end of a table declaration (at line 1, column 6)",
+        ),
+    ],
+)
+def test_error_messages(text: str, message: str) -> None:
+    with pytest.raises(MoveFileError) as info:
+        parse_move_text(text, source="m.toml")
+    assert str(info.value) == message
+
+
+def test_missing_file(tmp_path: Path) -> None:
+    missing = tmp_path / "nope.toml"
+    with pytest.raises(MoveFileError) as info:
+        load_move(missing)
+    assert str(info.value) == f"move file not found: {missing}"
+
+
+def test_move_file_error_is_an_input_error_and_a_value_error() -> None:
+    with pytest.raises(ValueError):
+        parse_move({"load": {}})
+    assert issubclass(MoveFileError, InputError)
+
+
+def test_override_replaces_only_given_values() -> None:
+    req = parse_move_text(BASE + '[drive]\nvoltage_max = "24 V"\n')
+    new = override(req, voltage_max=None, current_max=5.0, top=0, vendors=("maxon",))
+    assert new.spec.voltage_max == pytest.approx(24.0)
+    assert new.spec.current_max == 5.0
+    assert new.top == 0
+    assert new.filter.vendors == ("maxon",)
+    with pytest.raises(TypeError):
+        override(req, voltage=3.0)
