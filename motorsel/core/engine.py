@@ -55,6 +55,11 @@ instead, and the candidate is *not* counted as passing that check):
   ``(T_max_winding - T_ambient) / (R_th,wh + R_th,ha)`` (steady state; the winding resistance's rise with
   temperature is ignored).
 
+Input powers are electrical (``U i``).  The paper's ``P_io = 4 P_m`` holds for an ideal motor, whose data
+satisfy ``V_n^2 = R_m Q_mo N_m_inf``; real datasheets satisfy it only to their rounding (0.3 % for the
+maxon RE 40 148867), so ``input_power_* = psi_*(eta, tau_s*) P_l c`` with ``c = V_n^2 / (R_m Q_mo N_m_inf)``:
+then ``input_power_peak = voltage * peak_current`` and the dissipation is the ``i^2 R`` of the actual current.
+
 ``margin`` is the smallest relative headroom ``(limit - value) / limit`` over the limits that were checked
 (the voltage limit is always checked): ``>= 0`` for feasible candidates, negative for infeasible ones.
 
@@ -250,9 +255,9 @@ class EngineResult:
     peak_current: F  # k (V_n / R_m)(1 + tanh Gamma*) [A], just after reversal
     peak_speed: F  # k (1 + rho) N_m_inf tanh Gamma* [rad/s], motor shaft, at reversal
     peak_torque: F  # G k Q_mo (1 + tanh Gamma*) [N m], at the load side, just after reversal
-    input_power_stall: F  # psi_io* P_l [W]
-    input_power_peak: F  # psi_ir* P_l [W]
-    input_power_avg: F  # psi_iav* P_l [W], over the move
+    input_power_stall: F  # electrical U I at stall, psi_io* P_l c [W] (c: see the module docstring)
+    input_power_peak: F  # psi_ir* P_l c [W], = voltage * peak_current
+    input_power_avg: F  # psi_iav* P_l c [W], over the move
     motor_dissipation_avg: F  # [W] in the motor: input_power_avg / (1 + rho), times T_s/(T_s + dwell) with dwell
     min_move_time: F  # [s] at the voltage limit with this ratio (Eq. 52)
     margin: F  # min relative headroom over the checked limits (>= 0 when feasible)

@@ -1,0 +1,189 @@
+"""The engine against an independent numerical integration of the motor ODE (scipy ``solve_ivp``).
+
+The motor is the ideal one the paper assumes, built from the datasheet values the engine uses: total
+resistance ``R_m (1 + rho)``, back-emf constant ``V_n / N_m_inf``, torque constant ``Q_mo R_m / V_n``,
+inertia ``I_m + I_gearhead + I_l / G^2`` at the motor shaft.  The drive applies ``+U`` until reversal and
+``-U`` after.  The reversal instant is found by root-finding so that the motor comes to rest exactly at the
+target distance; then the simulated stop time, peak current, peak speed, peak torque and dissipation are
+compared with what the engine reports.  Nothing of the closed forms is used here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from engine_helpers import MAXON_ROWS, make_catalog
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from motorsel.core.engine import COUPLINGS, OBJECTIVES, EngineResult, MoveSpec, evaluate
+
+RTOL = 1e-6
+
+
+@dataclass
+class Sim:
+    stop_time: float
+    distance: float  # at the load [rad]
+    peak_current: float  # [A], magnitude
+    peak_speed: float  # motor [rad/s]
+    motor_energy: float  # integral of i^2 R_m over the move [J]
+
+
+def simulate(
+    u: float, r_total: float, r_motor: float, k_e: float, k_t: float, inertia: float, ratio: float, target: float
+) -> Sim:
+    """Bang-bang move of ``target`` rad at the load, motor at rest at the end; reversal found by brentq."""
+    tau_e = inertia * r_total / (k_t * k_e)  # electromechanical time constant [s]
+    w_inf = u / k_e
+
+    def rhs(sign: float):
+        def f(_t: float, y: np.ndarray) -> list[float]:
+            i = (sign * u - k_e * y[1]) / r_total
+            return [y[1], k_t * i / inertia, i * i * r_motor]
+
+        return f
+
+    e_scale = u * u / r_total * tau_e
+    opts = {"method": "DOP853", "rtol": 1e-12, "atol": [target * ratio * 1e-14, w_inf * 1e-14, e_scale * 1e-14]}
+
+    def accelerate(t_r: float) -> np.ndarray:
+        if t_r == 0.0:
+            return np.zeros(3)
+        return solve_ivp(rhs(1.0), (0.0, t_r), [0.0, 0.0, 0.0], **opts).y[:, -1]
+
+    def stop(_t: float, y: np.ndarray) -> float:
+        return y[1]
+
+    stop.terminal = True  # type: ignore[attr-defined]
+    stop.direction = -1  # type: ignore[attr-defined]
+
+    def decelerate(t_r: float, y0: np.ndarray):
+        return solve_ivp(rhs(-1.0), (t_r, t_r + 2.0 * tau_e), y0, events=stop, **opts)
+
+    def miss(t_r: float) -> float:
+        y0 = accelerate(t_r)
+        sol = decelerate(t_r, y0)
+        return sol.y_events[0][0][0] / ratio - target
+
+    hi = tau_e
+    while miss(hi) < 0.0:
+        hi *= 2.0
+    t_r = brentq(miss, 0.0, hi, xtol=1e-16, rtol=1e-15, maxiter=200)
+    y0 = accelerate(t_r)
+    sol = decelerate(t_r, y0)
+    t_end = sol.t_events[0][0]
+    y_end = sol.y_events[0][0]
+    w_r = y0[1]
+    return Sim(
+        stop_time=float(t_end),
+        distance=float(y_end[0] / ratio),
+        peak_current=float((u + k_e * w_r) / r_total),  # |i| is largest right after reversal
+        peak_speed=float(w_r),
+        motor_energy=float(y_end[2]),
+    )
+
+
+def check_candidate(res: EngineResult, j: int, move: MoveSpec, cat) -> None:
+    m = cat.motors
+    mi = int(res.motor_index[j])
+    v_n, n0, q0, r_m = (
+        float(a[mi]) for a in (m.nominal_voltage, m.no_load_speed, m.stall_torque, m.terminal_resistance)
+    )
+    k_e, k_t = v_n / n0, q0 * r_m / v_n
+    i_m = float(m.rotor_inertia[mi])
+    if res.pair_index[j] >= 0:
+        i_m += float(cat.pairs.inertia[res.pair_index[j]])
+    g = float(res.gear_ratio[j])
+    inertia = i_m + move.load_inertia / g**2
+    rho = float(res.rho[j])
+    assert res.series_resistance[j] == pytest.approx(rho * r_m, rel=1e-12)
+    r_tot = r_m * (1.0 + rho)
+    sim = simulate(float(res.voltage[j]), r_tot, r_m, k_e, k_t, inertia, g, move.distance)
+    assert sim.distance == pytest.approx(move.distance, rel=1e-9)
+    assert sim.stop_time == pytest.approx(move.move_time, rel=RTOL)
+    assert sim.peak_current == pytest.approx(res.peak_current[j], rel=RTOL)
+    assert sim.peak_speed == pytest.approx(res.peak_speed[j], rel=RTOL)
+    assert g * k_t * sim.peak_current == pytest.approx(res.peak_torque[j], rel=RTOL)
+    duty = 1.0 if move.dwell is None else move.move_time / (move.move_time + move.dwell)
+    assert sim.motor_energy / move.move_time * duty == pytest.approx(res.motor_dissipation_avg[j], rel=RTOL)
+    # the shortest move at the voltage limit, with this ratio and resistance
+    fast = simulate(float(res.voltage_limit[j]), r_tot, r_m, k_e, k_t, inertia, g, move.distance)
+    assert fast.stop_time == pytest.approx(res.min_move_time[j], rel=RTOL)
+
+
+PAIRS = (
+    {"motor_index": 0, "ratio": 3.5, "inertia": 9.1e-7, "max_intermittent_torque": 20.0},
+    {"motor_index": 0, "ratio": 12.0, "inertia": 5.0e-7, "max_intermittent_torque": 20.0},
+    {"motor_index": 2, "ratio": 4.0, "inertia": 1.0e-5, "max_intermittent_torque": 60.0},
+)
+
+
+def _cat():
+    return make_catalog(MAXON_ROWS, PAIRS)
+
+
+def _pick(res: EngineResult) -> list[int]:
+    """Two candidates of each coupling kind: the first and the last of its block."""
+    out = []
+    for code in range(len(COUPLINGS)):
+        idx = np.flatnonzero(res.coupling == code)
+        out += sorted({int(idx[0]), int(idx[-1])})
+    return out
+
+
+@pytest.mark.parametrize("objective", OBJECTIVES)
+def test_ode_matches_engine_each_objective(objective: str) -> None:
+    cat = _cat()
+    move = MoveSpec(load_inertia=1.2e-4, distance=math.pi / 2, move_time=0.06, objective=objective, dwell=0.14)
+    res = evaluate(move, cat)
+    for j in _pick(res):
+        check_candidate(res, j, move, cat)
+
+
+@pytest.mark.parametrize(("mode", "value", "vmax"), [("rho", 0.7, None), ("ohm", 2.0, 48.0), ("auto", 0.0, None)])
+def test_ode_matches_engine_with_series_resistance(mode: str, value: float, vmax: float | None) -> None:
+    cat = _cat()
+    # a long move of a large load: large tau_s, where series resistance pays
+    move = MoveSpec(
+        load_inertia=0.1,
+        distance=50.0,
+        move_time=1.0,
+        series_resistance=mode,
+        series_value=value,
+        voltage_max=vmax,
+        objective="average",
+    )
+    res = evaluate(move, cat)
+    picks = _pick(res)
+    if mode == "auto":
+        picks = [int(j) for j in np.flatnonzero(res.rho > 0)][:4]
+        assert picks, "the auto case should need series resistance for some candidate"
+    for j in picks:
+        check_candidate(res, j, move, cat)
+
+
+def test_ode_voltage_clipped_free_gear() -> None:
+    """Peak / average optimum clipped to the voltage limit: the candidate runs exactly at k = 1."""
+    cat = make_catalog(MAXON_ROWS[:1])
+
+    def k_rated(t: float) -> float:
+        move = MoveSpec(load_inertia=1.2e-4, distance=math.pi / 2, move_time=t, kinds=("gear",))
+        return float(evaluate(move, cat).voltage_fraction[0]) - 1.0
+
+    # the shortest time the motor can make the move in (rated-optimal ratio at exactly k = 1), plus 0.2 %
+    t_star = brentq(k_rated, 1e-3, 1.0, rtol=1e-14)
+    t_min = 1.002 * t_star
+    assert k_rated(t_min) < 0.0
+    for objective in ("peak", "average"):
+        move = MoveSpec(
+            load_inertia=1.2e-4, distance=math.pi / 2, move_time=t_min, kinds=("gear",), objective=objective
+        )
+        res = evaluate(move, cat)
+        assert res.voltage_fraction[0] == pytest.approx(1.0, rel=1e-9)
+        assert res.feasible[0]
+        assert res.fit[0] > 1.0
+        check_candidate(res, 0, move, cat)
