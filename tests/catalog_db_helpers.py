@@ -91,3 +91,65 @@ def ec90(line: int = 2, **over: Any) -> Record:
             continue
         rec.fields[k] = fv(v, raw, unit, f"{k} [{unit}]" if unit else k)
     return rec
+
+
+# ------------------------------------------------------------------------------------------- databases
+def pg_base_url_or_skip() -> str:
+    """The test PostgreSQL URL; skip when unset/unreachable, but FAIL under CI=true."""
+    import os
+
+    import pytest
+    from conftest import postgres_url
+    from sqlalchemy import create_engine, text
+
+    ci = os.environ.get("CI", "").lower() == "true"
+    url = postgres_url()
+    if not url:
+        if ci:
+            pytest.fail("MOTORSEL_TEST_PG_URL is not set: under CI=true the PostgreSQL tests must run")
+        pytest.skip("MOTORSEL_TEST_PG_URL not set (start scripts/pg-start.sh)")
+    try:
+        eng = create_engine(url)
+        with eng.connect() as conn:
+            conn.execute(text("SELECT 1"))
+        eng.dispose()
+    except Exception as exc:  # pragma: no cover - depends on the machine
+        if ci:
+            pytest.fail(f"PostgreSQL at {url} is unreachable under CI=true: {exc}")
+        pytest.skip(f"PostgreSQL at {url} unreachable: {exc}")
+    return url
+
+
+def fresh_pg_url() -> tuple[str, Any]:
+    """A URL whose search_path is a brand-new schema; returns (url, cleanup)."""
+    import uuid
+
+    from sqlalchemy import create_engine, text
+
+    base = pg_base_url_or_skip()
+    schema = "t_" + uuid.uuid4().hex[:12]
+    eng = create_engine(base)
+    with eng.begin() as conn:
+        conn.execute(text(f'CREATE SCHEMA "{schema}"'))
+    sep = "&" if "?" in base else "?"
+    url = f"{base}{sep}options=-csearch_path%3D{schema}"
+
+    def cleanup() -> None:
+        with eng.begin() as conn:
+            conn.execute(text(f'DROP SCHEMA "{schema}" CASCADE'))
+        eng.dispose()
+
+    return url, cleanup
+
+
+def backend_params():
+    """pytest params for the two database backends."""
+    import pytest
+
+    return [pytest.param("sqlite", id="sqlite"), pytest.param("postgres", id="postgres", marks=pytest.mark.postgres)]
+
+
+def make_url_for(backend: str, tmp_path: Path) -> tuple[str, Any]:
+    if backend == "sqlite":
+        return f"sqlite:///{tmp_path / 'test.sqlite'}", lambda: None
+    return fresh_pg_url()
