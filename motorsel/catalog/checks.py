@@ -1,0 +1,91 @@
+"""Consistency checks of one motor's datasheet values (stored and reported; failures flag the motor).
+
+Each check compares a printed value with what other printed values imply for an ideal linear DC motor:
+
+``time_constant``  the paper's ``T_m = I_m * N_m_inf / Q_mo`` against the datasheet's mechanical time constant
+``power``          ``Q_mo * N_m_inf`` against ``V**2 / R``
+``back_emf``       ``k_t * N_m_inf`` against ``V``
+
+``ratio = value / expected``.  A check passes when ``1/(1+tol) <= ratio <= 1+tol``.  The tolerances come from
+the measured distributions over the bundled catalogues (``catalogs/README.md`` gives the percentiles).  A check
+whose inputs are missing, or whose inputs are themselves derived from the compared quantity, is "not checked"
+(``passed=None``), never passed.
+"""
+
+from __future__ import annotations
+
+import math
+
+from motorsel.catalog.records import CheckResult, FieldValue
+
+#: relative tolerance of each check (see catalogs/README.md for the justification)
+TOLERANCES: dict[str, float] = {"time_constant": 0.10, "power": 0.10, "back_emf": 0.10}
+CHECK_NAMES = tuple(TOLERANCES)
+
+
+def _value(fields: dict[str, FieldValue], name: str) -> tuple[float | None, bool]:
+    fv = fields.get(name)
+    if fv is None or not isinstance(fv.value, float):
+        return None, False
+    return fv.value, fv.derived
+
+
+def _result(name: str, value: float | None, expected: float | None, what: str) -> CheckResult:
+    if value is None or expected is None or not (expected > 0 and value > 0):
+        return CheckResult(name, value, expected, None, None, f"not checked: {what}")
+    ratio = value / expected
+    tol = TOLERANCES[name]
+    passed = 1.0 / (1.0 + tol) <= ratio <= 1.0 + tol
+    pct = (ratio - 1.0) * 100.0
+    verdict = "ok" if passed else "FAILED"
+    return CheckResult(name, value, expected, ratio, passed, f"{verdict}: {what} ratio {ratio:.4g} ({pct:+.1f} %, "
+                       f"tolerance {tol * 100:.0f} %)")  # fmt: skip
+
+
+def run_checks(fields: dict[str, FieldValue]) -> list[CheckResult]:
+    """Run every consistency check on one motor's SI fields.
+
+    Parameters
+    ----------
+    fields : dict of str to FieldValue
+        Canonical motor fields (SI), derived values included.
+
+    Returns
+    -------
+    list of CheckResult
+        One result per check, in :data:`CHECK_NAMES` order.
+    """
+    inertia, _ = _value(fields, "rotor_inertia")  # kg m^2
+    speed, speed_derived = _value(fields, "no_load_speed")  # rad/s
+    torque, torque_derived = _value(fields, "stall_torque")  # N m
+    t_m, _ = _value(fields, "mechanical_time_constant")  # s
+    voltage, _ = _value(fields, "nominal_voltage")  # V
+    resistance, _ = _value(fields, "terminal_resistance")  # ohm
+    k_t, _ = _value(fields, "torque_constant")  # N m / A
+    out = []
+    # 1. T_m = I_m N / Q_mo
+    if torque_derived:
+        out.append(CheckResult("time_constant", t_m, None, None, None, "not checked: stall torque is derived"))
+    else:
+        expected = inertia * speed / torque if None not in (inertia, speed, torque) and torque else None
+        out.append(_result("time_constant", t_m, expected, "datasheet T_m / (I_m*N_m_inf/Q_mo)"))
+    # 2. Q_mo N against V^2/R
+    if torque_derived or speed_derived:
+        out.append(CheckResult("power", None, None, None, None,
+                               "not checked: stall torque or no-load speed is derived from V, R, k_t"))  # fmt: skip
+    else:
+        value = torque * speed if None not in (torque, speed) else None
+        expected = voltage**2 / resistance if None not in (voltage, resistance) and resistance else None
+        out.append(_result("power", value, expected, "Q_mo*N_m_inf / (V^2/R)"))
+    # 3. k_t N against V
+    if speed_derived:
+        out.append(CheckResult("back_emf", None, voltage, None, None, "not checked: no-load speed is derived"))
+    else:
+        value = k_t * speed if None not in (k_t, speed) else None
+        out.append(_result("back_emf", value, voltage, "k_t*N_m_inf / V"))
+    for result in out:
+        for attr in ("value", "expected", "ratio"):
+            v = getattr(result, attr)
+            if v is not None and not math.isfinite(v):
+                setattr(result, attr, None)
+    return out

@@ -1,0 +1,353 @@
+"""Import profiles: how a vendor's CSV layout maps onto motorsel's canonical fields.
+
+A profile is a TOML file (the bundled ones are in ``catalogs/profiles/``; users may pass any path).  Format::
+
+    format = 1                        # profile format version (required)
+    name = "maxon_web"                # defaults to the file stem
+    description = "..."
+    table = "motor"                   # motor | gearhead | compatibility (required)
+    encoding = "auto"                 # auto (UTF-8, UTF-8 with BOM, else Latin-1) | utf-8 | utf-8-sig | latin-1
+    decimal = "."                     # decimal separator: "." or ","
+    thousands = ""                    # thousands separator(s) between digits, e.g. " " for "13 250"
+    not_given = ["", "nan", "NaN", "inf", "Inf", "On request"]   # cell texts meaning "not given"
+    vendor = "maxon"                  # a constant vendor name, or
+    vendor_column = "manufacturer"    #   the column holding it (normalised, e.g. "Allied_Motion" -> "Allied Motion")
+    part_number = "{Part number}"     # template: {column header} is replaced by that cell's text
+    part_number_regex = "^..._(.+)$"  # optional: keep group 1 of this regex applied to the template result
+    key = "MM_{Part number}"          # optional template of the row key used by compatibility lists
+    name_template = "{Product name}"  # optional template of the product name
+    signature = ["Part number", ...]  # header cells that identify this layout (default: every mapped column)
+    required = ["rotor_inertia"]      # fields every row must give (besides vendor, part_number, ...)
+    header = true                     # false for compatibility lists (no header row)
+    key_pattern = "^[A-Z]{2}_\\S+$"   # compatibility lists: what every key looks like (used for detection)
+
+    [constants]                       # fields with one value for every row of the file (text fields only)
+    kind = "dc"
+
+    [columns."Stall torque [mNm]"]    # one column -> one field
+    field = "stall_torque"
+    unit = "mNm"                      # default: the text in [...] at the end of the header, else SI
+    scale = 1.0                       # optional extra factor (e.g. a printed "·10 3")
+    transform = "first_number"        # optional: first_number ("+85 (optional +125)" -> 85) | money ("€218.82 *")
+    map = { "motor/ecmotor*" = "bldc" }   # text fields: glob pattern -> value
+    zero_is_not_given = false         # the source writes 0 for "not given"
+
+    [[columns."Thermal resistance R th1 / R th2 [K/W]"]]   # one column -> several fields
+    field = "thermal_resistance_winding_housing"
+    split = "/"                        # split the cell at this separator ...
+    part = 0                           # ... and take this part
+
+Unknown keys anywhere are an error.  A field may also be an auxiliary quantity that is not stored but used to
+derive a stored one (:data:`AUX_FIELDS`, e.g. ``speed_constant``).
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from motorsel.catalog.fields import GEARHEAD_FIELD, MOTOR_FIELD, Field
+from motorsel.errors import CatalogError
+
+#: quantities a profile may read although motorsel does not store them (they feed derive.py)
+AUX_FIELDS: dict[str, Field] = {
+    "speed_constant": Field("speed_constant", "speed_constant", "rad/s/V", "speed constant k_n"),
+    "speed_torque_gradient": Field(
+        "speed_torque_gradient", "speed_torque_gradient", "rad/s/(N*m)", "speed/torque gradient"
+    ),
+}
+
+DEFAULT_NOT_GIVEN = ("", "nan", "NaN", "NAN", "inf", "Inf", "INF", "-", "On request")
+TRANSFORMS = ("first_number", "money")
+ENCODINGS = ("auto", "utf-8", "utf-8-sig", "latin-1")
+_TOP_KEYS = {
+    "format", "name", "description", "table", "encoding", "decimal", "thousands", "not_given", "vendor",
+    "vendor_column", "part_number", "part_number_regex", "key", "name_template", "signature", "required",
+    "header", "key_pattern", "constants", "columns",
+}  # fmt: skip
+_COLUMN_KEYS = {"field", "unit", "scale", "transform", "map", "zero_is_not_given", "split", "part"}
+
+#: vendor spellings seen in sources -> motorsel's vendor name
+VENDOR_NAMES: dict[str, str] = {
+    "maxon": "maxon",
+    "maxon motor": "maxon",
+    "faulhaber": "FAULHABER",
+    "allied_motion": "Allied Motion",
+    "allied motion": "Allied Motion",
+    "tmotor": "T-MOTOR",
+    "t-motor": "T-MOTOR",
+    "t motor": "T-MOTOR",
+}
+
+
+def normalise_vendor(name: str) -> str:
+    """Return motorsel's spelling of a vendor name (``"Maxon"`` -> ``"maxon"``, ``"Tmotor"`` -> ``"T-MOTOR"``).
+
+    Unknown vendors are returned stripped, with underscores turned into spaces.
+    """
+    text = name.strip()
+    return VENDOR_NAMES.get(text.lower(), text.replace("_", " "))
+
+
+@dataclass(frozen=True)
+class ColumnMap:
+    """How one source column (or one part of it) becomes one field."""
+
+    column: str
+    field: str
+    unit: str | None = None  # None: from the header's [...], else SI
+    scale: float = 1.0
+    transform: str | None = None
+    map: tuple[tuple[str, str], ...] = ()
+    zero_is_not_given: bool = False
+    split: str | None = None
+    part: int = 0
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A parsed, validated import profile."""
+
+    name: str
+    source: str  # the profile file, or "motorsel" for the built-in motorsel CSV format
+    table: Literal["motor", "gearhead", "compatibility"]
+    description: str = ""
+    encoding: str = "auto"
+    decimal: str = "."
+    thousands: str = ""
+    not_given: frozenset[str] = frozenset(DEFAULT_NOT_GIVEN)
+    vendor: str | None = None
+    vendor_column: str | None = None
+    part_number: str | None = None
+    part_number_regex: str | None = None
+    key: str | None = None
+    name_template: str | None = None
+    signature: tuple[str, ...] = ()
+    required: tuple[str, ...] = ()
+    header: bool = True
+    key_pattern: str | None = None
+    constants: tuple[tuple[str, str], ...] = ()
+    columns: tuple[ColumnMap, ...] = field(default_factory=tuple)
+
+    def field_table(self) -> dict[str, Field]:
+        """The canonical fields of this profile's table."""
+        return dict(MOTOR_FIELD) if self.table == "motor" else dict(GEARHEAD_FIELD)
+
+    def template_columns(self) -> set[str]:
+        """Every column a template of this profile refers to."""
+        cols: set[str] = set()
+        for template in (self.part_number, self.key, self.name_template):
+            if template:
+                cols.update(template_fields(template))
+        if self.vendor_column:
+            cols.add(self.vendor_column)
+        return cols
+
+
+_TEMPLATE = re.compile(r"\{([^{}]+)\}")
+
+
+def template_fields(template: str) -> list[str]:
+    """The column names a ``{column}`` template refers to."""
+    return _TEMPLATE.findall(template)
+
+
+def fill_template(template: str, row: dict[str, str]) -> str:
+    """Replace each ``{column}`` by the stripped text of that column in ``row``."""
+    return _TEMPLATE.sub(lambda m: row.get(m.group(1), "").strip(), template)
+
+
+def _fail(source: str, message: str) -> CatalogError:
+    return CatalogError(f"profile {source}: {message}")
+
+
+def _check_keys(source: str, where: str, data: dict[str, Any], allowed: set[str]) -> None:
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise _fail(source, f"unknown key {unknown[0]!r}{where}; allowed keys: {', '.join(sorted(allowed))}")
+
+
+def _str(source: str, data: dict[str, Any], key: str, default: str | None = None) -> str | None:
+    value = data.get(key, default)
+    if value is not None and not isinstance(value, str):
+        raise _fail(source, f"{key!r} must be a string, not {value!r}")
+    return value
+
+
+def profile_from_dict(data: dict[str, Any], source: str, default_name: str = "") -> Profile:
+    """Validate a profile's TOML content and build a :class:`Profile`.
+
+    Raises
+    ------
+    CatalogError
+        Naming the profile, the offending key and what would be accepted.
+    """
+    _check_keys(source, "", data, _TOP_KEYS)
+    if data.get("format") != 1:
+        raise _fail(source, f"'format' must be 1 (the profile format version), not {data.get('format')!r}")
+    table = data.get("table")
+    if table not in ("motor", "gearhead", "compatibility"):
+        raise _fail(source, f"'table' must be 'motor', 'gearhead' or 'compatibility', not {table!r}")
+    encoding = _str(source, data, "encoding", "auto")
+    if encoding not in ENCODINGS:
+        raise _fail(source, f"'encoding' must be one of {', '.join(ENCODINGS)}, not {encoding!r}")
+    decimal = _str(source, data, "decimal", ".")
+    if decimal not in (".", ","):
+        raise _fail(source, f"'decimal' must be '.' or ',', not {decimal!r}")
+    thousands = _str(source, data, "thousands", "") or ""
+    if decimal in thousands or any(c.isdigit() for c in thousands):
+        raise _fail(source, f"'thousands' {thousands!r} must not contain digits or the decimal separator")
+    not_given = data.get("not_given", list(DEFAULT_NOT_GIVEN))
+    if not isinstance(not_given, list) or not all(isinstance(t, str) for t in not_given):
+        raise _fail(source, "'not_given' must be a list of strings")
+    fields = dict(MOTOR_FIELD) if table == "motor" else dict(GEARHEAD_FIELD)
+    known = {**fields, **AUX_FIELDS}
+    columns: list[ColumnMap] = []
+    raw_columns = data.get("columns", {})
+    if not isinstance(raw_columns, dict):
+        raise _fail(source, "'columns' must be a table of column header -> mapping")
+    for header, spec in raw_columns.items():
+        specs = spec if isinstance(spec, list) else [spec]
+        for one in specs:
+            if not isinstance(one, dict):
+                raise _fail(source, f"column {header!r} must map to a table with 'field'")
+            _check_keys(source, f" in column {header!r}", one, _COLUMN_KEYS)
+            name = one.get("field")
+            if name not in known:
+                raise _fail(
+                    source, f"column {header!r}: unknown field {name!r}; known {table} fields: {', '.join(known)}"
+                )
+            transform = one.get("transform")
+            if transform is not None and transform not in TRANSFORMS:
+                raise _fail(source, f"column {header!r}: unknown transform {transform!r}; known: {TRANSFORMS}")
+            mapping = one.get("map", {})
+            if not isinstance(mapping, dict) or not all(isinstance(v, str) for v in mapping.values()):
+                raise _fail(source, f"column {header!r}: 'map' must be a table of pattern -> text")
+            scale = one.get("scale", 1.0)
+            if not isinstance(scale, int | float) or isinstance(scale, bool) or not scale > 0:
+                raise _fail(source, f"column {header!r}: 'scale' must be a positive number, not {scale!r}")
+            part = one.get("part", 0)
+            if not isinstance(part, int) or isinstance(part, bool) or part < 0:
+                raise _fail(source, f"column {header!r}: 'part' must be an integer >= 0, not {part!r}")
+            columns.append(
+                ColumnMap(
+                    column=header,
+                    field=name,
+                    unit=_str(source, one, "unit"),
+                    scale=float(scale),
+                    transform=transform,
+                    map=tuple(mapping.items()),
+                    zero_is_not_given=bool(one.get("zero_is_not_given", False)),
+                    split=_str(source, one, "split"),
+                    part=part,
+                )
+            )
+    constants = data.get("constants", {})
+    if not isinstance(constants, dict):
+        raise _fail(source, "'constants' must be a table of field -> text")
+    for name, value in constants.items():
+        if name not in fields or fields[name].dimension != "text" or not isinstance(value, str):
+            raise _fail(source, f"constant {name!r} = {value!r}: constants must be text fields of the {table} table")
+    required = data.get("required", [])
+    for name in required:
+        if name not in fields:
+            raise _fail(source, f"required field {name!r} is not a {table} field")
+    vendor, vendor_column = _str(source, data, "vendor"), _str(source, data, "vendor_column")
+    if table != "compatibility" and (vendor is None) == (vendor_column is None):
+        raise _fail(source, "give exactly one of 'vendor' (a constant) and 'vendor_column'")
+    part_number = _str(source, data, "part_number")
+    if table != "compatibility" and not part_number:
+        raise _fail(source, "'part_number' (a template such as \"{Part number}\") is required")
+    regex = _str(source, data, "part_number_regex")
+    if regex is not None:
+        try:
+            if re.compile(regex).groups < 1:
+                raise _fail(source, f"'part_number_regex' {regex!r} needs one group (...)")
+        except re.error as exc:
+            raise _fail(source, f"'part_number_regex' {regex!r} is not a regular expression: {exc}") from None
+    signature = data.get("signature")
+    if signature is None:
+        signature = sorted({c.column for c in columns})
+    prof = Profile(
+        name=_str(source, data, "name") or default_name,
+        source=source,
+        table=table,
+        description=_str(source, data, "description", "") or "",
+        encoding=encoding or "auto",
+        decimal=decimal or ".",
+        thousands=thousands,
+        not_given=frozenset(not_given),
+        vendor=normalise_vendor(vendor) if vendor else None,
+        vendor_column=vendor_column,
+        part_number=part_number,
+        part_number_regex=regex,
+        key=_str(source, data, "key"),
+        name_template=_str(source, data, "name_template"),
+        signature=tuple(signature),
+        required=tuple(required),
+        header=bool(data.get("header", True)),
+        key_pattern=_str(source, data, "key_pattern"),
+        constants=tuple(constants.items()),
+        columns=tuple(columns),
+    )
+    return prof
+
+
+def load_profile_file(path: Path) -> Profile:
+    """Read and validate a profile TOML file.
+
+    Raises
+    ------
+    CatalogError
+        If the file is missing, is not TOML, or is not a valid profile.
+    """
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise CatalogError(f"profile {path}: no such file") from None
+    except UnicodeDecodeError as exc:
+        raise CatalogError(f"profile {path}: not UTF-8 ({exc})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CatalogError(f"profile {path}: not valid TOML ({exc})") from None
+    return profile_from_dict(data, str(path), default_name=path.stem)
+
+
+def profiles_dir() -> Path:
+    """The folder of the bundled profiles."""
+    from motorsel.catalog.parse import locate_catalogs_dir
+
+    return locate_catalogs_dir() / "profiles"
+
+
+@functools.lru_cache(maxsize=1)
+def bundled_profiles() -> dict[str, Profile]:
+    """Every bundled profile, by name."""
+    out: dict[str, Profile] = {}
+    for path in sorted(profiles_dir().glob("*.toml")):
+        prof = load_profile_file(path)
+        out[prof.name] = prof
+    return out
+
+
+def get_profile(profile: str | Path) -> Profile:
+    """A bundled profile by name, or a user profile by path.
+
+    Raises
+    ------
+    CatalogError
+        If no bundled profile has that name and no such file exists.
+    """
+    if isinstance(profile, Path) or profile.endswith(".toml") or "/" in profile or "\\" in profile:
+        return load_profile_file(Path(profile))
+    bundled = bundled_profiles()
+    if profile in bundled:
+        return bundled[profile]
+    raise CatalogError(
+        f"unknown profile {profile!r}; bundled profiles: {', '.join(sorted(bundled))} (or give a path to a .toml file)"
+    )
