@@ -137,7 +137,7 @@ def test_fig1_velocity_matches_the_integrated_equation_of_motion(gam: float) -> 
 def test_printed_eq16_sign_does_not_stop_the_load_at_the_target() -> None:
     """Erratum evidence for Eq. (16): with ``nu'' - 2 Gamma nu' = -2 Delta`` the move does not end at rest at nu = 1."""
     _, (_, dec) = _integrate_move(2.0, decel_sign=-1.0)
-    assert abs(dec.y[1, -1]) > 0.1 or abs(dec.y[0, -1] - 1.0) > 0.01
+    assert dec.y[1, -1] > 1.0 and dec.y[0, -1] > 1.1  # still moving fast, and past the target
 
 
 def test_fig1_diagrams_cover_unit_distance_and_peak_at_reversal() -> None:
