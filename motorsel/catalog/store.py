@@ -245,21 +245,25 @@ def merge_fields(
     return values, sources
 
 
-def _recheck(values: dict[str, Any], rec: Record) -> tuple[list[dict[str, Any]], bool]:
-    """Consistency checks of a merged motor row (the parser's checks, re-run on the merged values)."""
-    try:
-        from motorsel.catalog import checks as checks_mod
-        from motorsel.catalog.records import FieldValue
-    except ImportError:  # pragma: no cover - the parser's module is always shipped
-        return _check_dicts(rec.checks), rec.flagged
-    run = getattr(checks_mod, "run_checks", None)
-    if run is None:  # pragma: no cover
-        return _check_dicts(rec.checks), rec.flagged
-    fields = {k: FieldValue(v, "", "", "") for k, v in values.items() if v is not None}
-    out = run(fields)
-    results = list(out[0] if isinstance(out, tuple) else out)
-    flagged = out[1] if isinstance(out, tuple) else any(c.passed is False for c in results)
-    return _check_dicts(results), bool(flagged)
+def _recheck(values: dict[str, Any], sources: dict[str, Any]) -> tuple[list[dict[str, Any]], bool]:
+    """Consistency checks of a merged motor row: the parser's checks re-run on the merged values."""
+    from motorsel.catalog.checks import run_checks
+    from motorsel.catalog.records import FieldValue
+
+    fields = {
+        k: FieldValue(v, "", "", "", bool((sources.get(k) or {}).get("derived")))
+        for k, v in values.items()
+        if v is not None
+    }
+    results = run_checks(fields)
+    return _check_dicts(results), any(c.passed is False for c in results)
+
+
+def _merged_extra(old: dict[str, Any] | None, sources: dict[str, Any], rec: Record, file_name: str) -> dict[str, Any]:
+    """The unmapped columns: the new file's, plus the old row's when the row still holds another file's values."""
+    if old is None or all(src.get("file") == file_name for src in sources.values()):
+        return dict(rec.extra)
+    return {**(old["extra"] or {}), **rec.extra}
 
 
 def _store_rows(conn: Connection, parsed: ParsedFile, batch_id: int, result: StoreResult) -> None:
@@ -307,7 +311,7 @@ def _store_rows(conn: Connection, parsed: ParsedFile, batch_id: int, result: Sto
                 if values == new_values:
                     checks, flagged = _check_dicts(rec.checks), rec.flagged
                 else:
-                    checks, flagged = _recheck(values, rec)
+                    checks, flagged = _recheck(values, sources)
             row_key = rec.key if rec.key is not None else old["row_key"]
         derived = sorted(k for k, s in sources.items() if s.get("derived"))
         row: dict[str, Any] = {
@@ -317,7 +321,7 @@ def _store_rows(conn: Connection, parsed: ParsedFile, batch_id: int, result: Sto
             "row_key": row_key,
             "derived": derived,
             "sources": sources,
-            "extra": dict(rec.extra),
+            "extra": _merged_extra(old, sources, rec, file_name),
         }
         if is_motor:
             row["checks"] = checks
