@@ -94,7 +94,7 @@ def test_minimal_file_defaults_and_bare_numbers_are_si(tmp_path: Path) -> None:
      ('"2 ohm"', "ohm", 2.0), ('"500 mΩ"', "ohm", 0.5), ("0", "rho", 0.0)],
 )  # fmt: skip
 def test_series_resistance_forms(text: str, mode: str, value: float) -> None:
-    req = parse_move_text(f'[load]\ninertia = 1\ndistance = 1\ntime = 1\n[drive]\nseries_resistance = {text}\n')
+    req = parse_move_text(f"[load]\ninertia = 1\ndistance = 1\ntime = 1\n[drive]\nseries_resistance = {text}\n")
     assert req.spec.series_resistance == mode
     assert req.spec.series_value == pytest.approx(value)
 
@@ -153,12 +153,12 @@ BASE = '[load]\ninertia = "1.2 kg*cm^2"\ndistance = "90 deg"\ntime = "60 ms"\n'
             "m.toml line 3: [load] distance = '-90 deg': must be greater than zero",
         ),
         (
-            BASE + "[drive]\nseries_resistance = \"2 V\"\n",
-            "m.toml line 6: [drive] series_resistance = '2 V': expected \"none\", \"auto\", "
+            BASE + '[drive]\nseries_resistance = "2 V"\n',
+            'm.toml line 6: [drive] series_resistance = \'2 V\': expected "none", "auto", '
             'a ratio rho >= 0 such as 0.5, or a resistance such as "2 ohm"',
         ),
         (
-            BASE + "[rank]\nobjective = \"rate\"\n",
+            BASE + '[rank]\nobjective = "rate"\n',
             "m.toml line 6: [rank] objective = 'rate': expected one of rated, peak, average, time, mass, price; "
             "did you mean 'rated'?",
         ),
@@ -167,7 +167,7 @@ BASE = '[load]\ninertia = "1.2 kg*cm^2"\ndistance = "90 deg"\ntime = "60 ms"\n'
             "m.toml line 6: [rank] top = -1: expected a whole number >= 0 (0 = all)",
         ),
         (
-            BASE + "[coupling]\nkinds = [\"gears\"]\n",
+            BASE + '[coupling]\nkinds = ["gears"]\n',
             "m.toml line 6: [coupling] kinds: unknown coupling kind 'gears'; did you mean 'gear'?",
         ),
         (
@@ -175,7 +175,7 @@ BASE = '[load]\ninertia = "1.2 kg*cm^2"\ndistance = "90 deg"\ntime = "60 ms"\n'
             "m.toml line 6: [coupling] ratio = [10, 2]: expected 0 < min <= max, e.g. ratio = [1, 300]",
         ),
         (
-            BASE + "[filter]\ninclude_flagged = \"yes\"\n",
+            BASE + '[filter]\ninclude_flagged = "yes"\n',
             "m.toml line 6: [filter] include_flagged = 'yes': expected true or false",
         ),
         (
