@@ -223,43 +223,25 @@ def downgrade(engine: Engine, revision: str) -> None:
             raise DatabaseError(f"cannot downgrade to revision {revision!r}: {exc}") from None
 
 
-def _has_any_table(engine: Engine) -> bool:
-    from sqlalchemy import inspect
-
-    return bool(inspect(engine).get_table_names())
-
-
 def ensure_schema(engine: Engine) -> None:
     """Create the schema in a brand-new database; refuse a database at another revision.
 
     Raises
     ------
     DatabaseError
-        ``database at revision X, motorsel needs Y: run `motorsel db upgrade```, or when the database holds
-        tables that are not motorsel's.
+        ``database at revision X, motorsel needs Y: run `motorsel db upgrade```.
     """
     head = head_revision()
     current = current_revision(engine)
     if current == head:
         return
-    if current is None:
-        if _has_any_table(engine) and _foreign_tables(engine):
-            raise DatabaseError(
-                f"database {display_url(str(engine.url))} has tables but no motorsel schema revision: "
-                "run `motorsel db upgrade` to create motorsel's tables there, or choose another --db"
-            )
+    if current is None:  # a database motorsel never used: create the schema
         upgrade(engine, "head")
         return
     raise DatabaseError(
         f"database at revision {current}, motorsel needs {head}: run `motorsel db upgrade`"
         + ("" if _revision_known(current) else " (revision unknown to this motorsel: is it a newer version?)")
     )
-
-
-def _foreign_tables(engine: Engine) -> list[str]:
-    from sqlalchemy import inspect
-
-    return [t for t in inspect(engine).get_table_names() if t != "alembic_version"]
 
 
 def _revision_known(rev: str) -> bool:
