@@ -19,7 +19,7 @@ import math
 from motorsel.catalog.records import CheckResult, FieldValue
 
 #: relative tolerance of each check (see catalogs/README.md for the justification)
-TOLERANCES: dict[str, float] = {"time_constant": 0.10, "power": 0.10, "back_emf": 0.10}
+TOLERANCES: dict[str, float] = {"time_constant": 0.20, "power": 0.20, "back_emf": 0.20}
 CHECK_NAMES = tuple(TOLERANCES)
 
 

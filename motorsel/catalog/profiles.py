@@ -61,7 +61,7 @@ AUX_FIELDS: dict[str, Field] = {
     ),
 }
 
-DEFAULT_NOT_GIVEN = ("", "nan", "NaN", "NAN", "inf", "Inf", "INF", "-", "On request")
+DEFAULT_NOT_GIVEN = ("", "nan", "NaN", "inf", "Inf", "On request")
 TRANSFORMS = ("first_number", "money")
 ENCODINGS = ("auto", "utf-8", "utf-8-sig", "latin-1")
 _TOP_KEYS = {
