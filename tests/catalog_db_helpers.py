@@ -153,3 +153,28 @@ def make_url_for(backend: str, tmp_path: Path) -> tuple[str, Any]:
     if backend == "sqlite":
         return f"sqlite:///{tmp_path / 'test.sqlite'}", lambda: None
     return fresh_pg_url()
+
+
+def build_bundled_sqlite(path: Path) -> str:
+    """Import every bundled catalogue into a fresh SQLite file at ``path``; returns its URL."""
+    from motorsel.catalog import db
+    from motorsel.catalog.bootstrap import import_bundled
+
+    url = f"sqlite:///{path}"
+    engine = db.make_engine(url)
+    db.ensure_schema(engine)
+    with db.write_transaction(engine) as conn:
+        import_bundled(conn, progress=False)
+    engine.dispose()
+    return url
+
+
+def _bundled_sqlite(tmp_path_factory):
+    return build_bundled_sqlite(tmp_path_factory.mktemp("bundled") / "bundled.sqlite")
+
+
+def bundled_sqlite_fixture():
+    """A session-scoped fixture: URL of a SQLite file holding the whole bundled catalogue (read-only use)."""
+    import pytest
+
+    return pytest.fixture(scope="session", name="bundled_sqlite")(_bundled_sqlite)
