@@ -50,7 +50,7 @@ _LN2 = math.log(2.0)
 
 
 def _g_and_derivative(objective: str, gam: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """``g(Gamma)`` and ``dg/dGamma`` in one pass, with two transcendental calls (expm1, log1p).
+    """``g(Gamma)`` and ``dg/dGamma`` in one pass: expm1 and log1p everywhere, exp only where Gamma > 1/4.
 
     With ``e = exp(-2 Gamma)``: ``tanh = -expm1(-2 Gamma) / (1 + e)``, ``sech^2 = 4 e / (1 + e)^2``,
     ``ln cosh = -log1p(-tanh^2) / 2`` below 1 and ``Gamma - ln 2 + log1p(e)`` above (both exact), and
@@ -58,7 +58,10 @@ def _g_and_derivative(objective: str, gam: FloatArray) -> tuple[FloatArray, Floa
     """
     g = np.asarray(gam, dtype=np.float64)
     em = np.expm1(-2.0 * g)
-    e = em + 1.0
+    # e = exp(-2 Gamma): as em + 1 it would carry an absolute error of 1 ulp of 1, i.e. a relative error of
+    # 1e-16 / e (5e-8 at Gamma = 10, 3e-14 relative in the average objective's g); take exp where e < 0.6.
+    e = np.asarray(em + 1.0)
+    np.exp(-2.0 * g, out=e, where=g > 0.25)
     onepe = 1.0 + e
     t = -em / onepe
     s2 = 4.0 * e / (onepe * onepe)
