@@ -90,8 +90,14 @@ def _g_and_derivative(objective: str, gam: FloatArray) -> tuple[FloatArray, Floa
         h_direct = g * s2 / t
         dh_direct = s2 / t - 2.0 * g * s2 - g * s2 * s2 / (t * t)
     h = np.where(tiny, 1.0 - 2.0 * g2 / 3.0 + 14.0 * g2 * g2 / 45.0, h_direct)
-    dh = np.where(series_region, -4.0 * g / 3.0 + 56.0 * g * g2 / 45.0, dh_direct)
-    return 2.0 * fm1 - h, 2.0 * fp - dh
+    # dg/dGamma = O(Gamma^3) for small Gamma: the difference of two O(Gamma) series would cancel, so the
+    # series of the difference itself is used there.
+    dg_series = (
+        g
+        * g2
+        * (-4.0 / 15.0 + g2 * (5.0 / 21.0 + g2 * (-34.0 / 225.0 + g2 * (2095.0 / 24948.0 - g2 * 0.04350706))))
+    )
+    return 2.0 * fm1 - h, np.where(series_region, dg_series, 2.0 * fp - dh_direct)
 
 
 def g_function(objective: str, gam: ArrayLike) -> FloatArray:
