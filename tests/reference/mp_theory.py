@@ -298,3 +298,25 @@ def rel(a: float | mp.mpf, b: mp.mpf) -> float:
     return float(abs(mp.mpf(float(a)) - b) / abs(b))
 
 
+def g_condition(objective: str, gam: float) -> mp.mpf:
+    """``-Gamma d ln A / d Gamma`` where ``psi = A(Gamma) / (1 - eta)``: at the optimum ``eta / (1 - eta)`` equals it.
+
+    (``d ln psi / d eta = (Gamma / eta) (ln A)' + 1 / (1 - eta) = 0``.)  ``A`` is the psi formula with
+    ``1 - eta = 1``; the derivative is mpmath's numerical one, so this shares nothing with the code's
+    hand-derived ``g``.
+    """
+    with _wd(DPS + 2 * _extra_digits(gam) + 20):
+        key = {"rated": "psi_io", "peak": "psi_ir", "average": "psi_iav"}[objective]
+
+        def ln_a(x: mp.mpf) -> mp.mpf:
+            with _wd(mp.mp.dps + _extra_digits(x)):
+                return mp.log(asymptotic_psi(x)[key])
+
+        g = mpf(gam)
+        return +(-g * mp.diff(ln_a, g))
+
+
+def g_condition_derivative(objective: str, gam: float) -> mp.mpf:
+    """``d/dGamma`` of :func:`g_condition` (mpmath differentiation at enough digits for ``O(Gamma^3)`` values)."""
+    with _wd(2 * DPS + 4 * _extra_digits(gam)):
+        return +mp.diff(lambda y: g_condition(objective, y), mpf(gam))
