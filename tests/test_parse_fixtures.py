@@ -54,10 +54,8 @@ def test_latin1_detected() -> None:
 
 def test_latin1_file_with_utf8_profile_is_an_error(tmp_path: Path) -> None:
     profile = tmp_path / "strict.toml"
-    profile.write_text(
-        (FIX / "comma_profile.toml").read_text(encoding="utf-8").replace('table = "motor"', 'table = "motor"\nencoding = "utf-8"'),
-        encoding="utf-8",
-    )
+    text = (FIX / "comma_profile.toml").read_text(encoding="utf-8")
+    profile.write_text(text.replace('table = "motor"', 'table = "motor"\nencoding = "utf-8"'), encoding="utf-8")
     with pytest.raises(CatalogError) as err:
         parse_file(FIX / "latin1.csv", profile)
     assert str(err.value) == (
@@ -74,7 +72,8 @@ def test_comma_decimals_thousands_space_and_split_cell() -> None:
     assert a.value("no_load_speed") == pytest.approx(13250 * 2 * 3.141592653589793 / 60)  # "13 250" min-1
     assert a.value("stall_torque") == pytest.approx(1.15e-3)
     assert a.value("rotor_inertia") == pytest.approx(0.051e-7)
-    assert (a.value("thermal_resistance_winding_housing"), a.value("thermal_resistance_housing_ambient")) == (20.0, 48.0)
+    assert a.value("thermal_resistance_winding_housing") == 20.0
+    assert a.value("thermal_resistance_housing_ambient") == 48.0
     assert b.value("stall_torque") == pytest.approx(1e-3)
     assert pf.profile == str(FIX / "comma_profile.toml")
 
