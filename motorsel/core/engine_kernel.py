@@ -37,7 +37,7 @@ limit, as the constrained-optimum and series-resistance solvers produce, is not 
 RHO_MAX = 1e6
 """Largest series resistance ratio ``R_e / R_m`` tried by ``"auto"``."""
 
-_AUTO_ITERATIONS = 48  # bisection steps in log(1 + rho): resolution ~ 14 / 2^48 ~ 5e-14 relative in 1 + rho
+_AUTO_ITERATIONS = 42  # bisection steps in log(1 + rho): resolution 14 / 2^42 ~ 3e-12 relative in 1 + rho
 
 _FIT_PSI = {"rated": "rated", "peak": "peak", "average": "average", "time": "rated", "mass": "rated", "price": "rated"}
 """Which of the paper's optimisations sets the free-gear eta (and eta_opt, fit) for each ranking objective."""
@@ -316,8 +316,13 @@ def _auto_rho(p: _Params, move: MoveSpec, reasons0: np.ndarray) -> tuple[FloatAr
     def lower_ok(r: FloatArray) -> np.ndarray:
         return (_run(sub, r, move, "rated", "rated")["reasons"] & np.uint32(lower)) == 0
 
+    reachable = lower_ok(np.full(todo.size, RHO_MAX))
+    fails[todo[~reachable]] = True
+    todo = todo[reachable]
+    if todo.size == 0:
+        return rho, fails
+    sub = sub.take(reachable)
     s_hi = np.full(todo.size, np.log1p(RHO_MAX))
-    reachable = lower_ok(np.expm1(s_hi))
     s_lo = np.zeros(todo.size)
     for _ in range(_AUTO_ITERATIONS):
         mid = 0.5 * (s_lo + s_hi)
@@ -326,9 +331,8 @@ def _auto_rho(p: _Params, move: MoveSpec, reasons0: np.ndarray) -> tuple[FloatAr
         s_lo = np.where(ok, s_lo, mid)
     r = np.expm1(s_hi)
     upper_ok = (_run(sub, r, move, "rated", "rated")["reasons"] & np.uint32(upper)) == 0
-    good = reachable & upper_ok
-    rho[todo] = np.where(good, r, 0.0)
-    fails[todo] = ~good
+    rho[todo] = np.where(upper_ok, r, 0.0)
+    fails[todo] = ~upper_ok
     return rho, fails
 
 
