@@ -253,6 +253,13 @@ def test_missing_directory_is_rejected(tmp_path: Path) -> None:
     _assert_clean_error(run("fig3", "--out", str(out)), "does not exist", str(out.parent))
 
 
+def test_file_as_directory_is_rejected(tmp_path: Path) -> None:
+    f = tmp_path / "notes.txt"
+    f.write_text("x")
+    _assert_clean_error(run("fig1", "--out", str(f / "f.png")), "is not a directory", str(f))
+    assert f.read_text() == "x"
+
+
 def test_directory_as_output_is_rejected(tmp_path: Path) -> None:
     d = tmp_path / "d.png"
     d.mkdir()

@@ -98,7 +98,7 @@ def test_peak_column_psi_values_belong_to_the_true_optimum_not_to_the_printed_ga
     for q, p in printed.items():
         decimals = len(PRINTED_TABLE1["peak"][q].split(".")[1])
         assert abs(float(at_true[q]) - p) <= 0.5 * 10.0**-decimals, q
-    # at the printed Gamma = 1.756, psi_iav would print 0.6203, not 0.6668
+    # at the printed Gamma = 1.756, psi_iav would be 0.6087, not 0.6668
     assert abs(float(at_printed["psi_iav"]) - printed["psi_iav"]) > 0.04
 
 

@@ -61,7 +61,8 @@ def output_format(path: str | os.PathLike[str]) -> str:
         raise InputError(f"--out {str(p)!r}: unsupported file type {shown!r}; use a file name ending in .png or .svg")
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
-        raise InputError(f"--out {str(p)!r}: directory {str(parent)!r} does not exist")
+        what = "is not a directory" if parent.exists() else "does not exist"
+        raise InputError(f"--out {str(p)!r}: {str(parent)!r} {what}")
     if p.is_dir():
         raise InputError(f"--out {str(p)!r}: is a directory; give a file name ending in .png or .svg")
     if not os.access(parent, os.W_OK | os.X_OK):
