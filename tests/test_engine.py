@@ -119,8 +119,8 @@ def test_ranking_order_matches_its_key(mv, objective, vmax, imax) -> None:
         "price": np.where(np.isnan(res.price), np.inf, res.price),
     }[objective][res.order]
     margin = res.margin[res.order]
-    assert np.all(np.diff(key) >= 0)
-    ties = np.diff(key) == 0
+    assert np.all(key[1:] >= key[:-1])
+    ties = key[1:] == key[:-1]
     assert np.all(np.diff(margin)[ties] <= 0)
     assert np.all(res.margin[res.feasible] >= -1e-9)
     assert np.all(res.margin[res.reasons & (VOLTAGE | CURRENT | SPEED | GEARHEAD_TORQUE | THERMAL) != 0] < 0)
