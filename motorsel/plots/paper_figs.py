@@ -237,7 +237,8 @@ def plot_fig3(data: Fig3Data, path: str | os.PathLike[str]) -> Path:
         if qty != "eta":
             # psi ~ 8 / tau_s for short moves: clip the top so that the region of the optima stays readable
             lo = min(float(getattr(data.curves[o], qty).min()) for o in OBJECTIVES)
-            ax.set_ylim(lo * 0.6, max(lo * 10.0, _PSI_TOP))
+            hi = max(float(getattr(data.curves[o], qty).max()) for o in OBJECTIVES)
+            ax.set_ylim(lo * 0.6, max(min(hi, _PSI_TOP) * 1.3, lo * 2.0))
         ax.set_ylabel(ylabel)
         ax.grid(True, which="major", alpha=0.4)
         ax.grid(True, which="minor", alpha=0.12)
