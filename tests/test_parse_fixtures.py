@@ -194,3 +194,11 @@ def test_quoted_newline_keeps_physical_line_numbers(tmp_path: Path) -> None:
     (tmp_path / "nl.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
     with pytest.raises(CatalogError, match=r"^nl\.csv line 4, column 'no_load_speed \[rpm\]': value 'oops'"):
         parse_file(tmp_path / "nl.csv")
+
+
+def test_motorsel_profile_by_name() -> None:
+    assert parse_file(FIX / "good_motors.csv", "motorsel").profile == "motorsel"
+    assert _error("comma_decimal.csv", "motorsel") == (
+        "comma_decimal.csv line 1: not the motorsel CSV format: every header cell must be 'field [unit]' or "
+        "'field' with a canonical motor or gearhead field name"
+    )

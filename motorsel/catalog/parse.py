@@ -497,15 +497,21 @@ def parse_file(
     except IsADirectoryError:
         raise CatalogError(f"{path}: is a directory, expected a CSV file") from None
     sha256 = hashlib.sha256(data).hexdigest()
-    prof = get_profile(profile) if profile is not None else None
+    wants_motorsel = profile == MOTORSEL_PROFILE_NAME
+    prof = get_profile(profile) if profile is not None and not wants_motorsel else None
     text, encoding = _decode(data, prof.encoding if prof else "auto", name)
     rows = _rows(text)
     if not rows:
         raise CatalogError(f"{name}: the file is empty")
-    if prof is None:
+    if wants_motorsel:
+        prof = _motorsel_profile(rows[0][1], name)
+        if prof is None:
+            raise CatalogError(
+                f"{name} line 1: not the motorsel CSV format: every header cell must be 'field [unit]' or 'field' "
+                "with a canonical motor or gearhead field name"
+            )
+    elif prof is None:
         prof = _detect(rows[0][1], name)
-    elif prof.header and (m := _motorsel_profile(rows[0][1], name)) is not None and profile == "motorsel":
-        prof = m
     user_path = profile is not None and (isinstance(profile, Path) or profile.endswith(".toml") or "/" in profile)
     profile_label = prof.source if user_path else prof.name
     if prof.table == "compatibility":
