@@ -175,7 +175,9 @@ def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> l
     rows = []
     for i in range(len(idx)):
         c = {k: v[i] for k, v in cols.items()}
-        motor = f"{e(c['vendor'])} {e(c['part_number'])}\n[dim]{e(_short(c['name']))}[/]"
+        motor = f"{e(c['vendor'])} {e(c['part_number'])}"
+        if _short(c["name"]):
+            motor += f"\n[dim]{e(_short(c['name']))}[/]"
         if c["coupling"] == "gear":
             coupling = f"ideal gear {_g(c['gear_ratio'])}:1"
         elif c["coupling"] == "gearhead":
@@ -186,7 +188,7 @@ def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> l
         if c["rho"] > 0:
             coupling += f"\n+ {_g(c['series_resistance'])} Ω (rho {_g(c['rho'])})"
         rank = str(c["rank"]) if c["rank"] is not None else "[red]✗[/]"
-        margin = f"{100 * c['margin']:.0f}%"
+        margin = f"{100 * c['margin'] + 0.0:.0f}%" if not c["feasible"] else f"{max(100 * c['margin'], 0.0):.0f}%"
         row = [
             rank,
             motor,
