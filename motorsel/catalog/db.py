@@ -277,3 +277,23 @@ def open_engine(db: str | None = None, *, bootstrap: bool = True, progress: bool
 
         bootstrap_if_empty(engine, progress=progress)
     return engine
+
+
+@contextlib.contextmanager
+def opened(db: str | None = None, *, bootstrap: bool = True, progress: bool = True) -> Iterator[Engine]:
+    """:func:`open_engine` as a context manager that disposes the engine (closes its connections) at exit."""
+    engine = open_engine(db, bootstrap=bootstrap, progress=progress)
+    try:
+        yield engine
+    finally:
+        engine.dispose()
+
+
+@contextlib.contextmanager
+def raw_engine(db: str | None = None) -> Iterator[Engine]:
+    """:func:`make_engine` on the resolved URL, without any schema check; disposed at exit."""
+    engine = make_engine(resolve_url(db).url)
+    try:
+        yield engine
+    finally:
+        engine.dispose()

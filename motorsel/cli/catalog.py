@@ -75,9 +75,10 @@ def list_command(
     Example: motorsel catalog list --vendor maxon --kind bldc
     """
     from motorsel.catalog.browse import list_rows
-    from motorsel.catalog.db import open_engine
+    from motorsel.catalog.db import opened
 
-    rows = list_rows(open_engine(db), table=_table_name(table, True), vendor=vendor, kind=kind)  # type: ignore[arg-type]
+    with opened(db) as engine:
+        rows = list_rows(engine, table=_table_name(table, True), vendor=vendor, kind=kind)  # type: ignore[arg-type]
     if as_json:
         print_json(rows)
         return
@@ -117,9 +118,10 @@ def show_command(
     Example: motorsel catalog show maxon 597974
     """
     from motorsel.catalog.browse import show_row
-    from motorsel.catalog.db import open_engine
+    from motorsel.catalog.db import opened
 
-    data = show_row(open_engine(db), vendor, part)
+    with opened(db) as engine:
+        data = show_row(engine, vendor, part)
     if as_json:
         print_json(data)
         return
@@ -171,9 +173,10 @@ def stats_command(as_json: JsonOption = False, db: DbOption = None) -> None:
     Example: motorsel catalog stats --json
     """
     from motorsel.catalog.browse import stats
-    from motorsel.catalog.db import open_engine
+    from motorsel.catalog.db import opened
 
-    data = stats(open_engine(db))
+    with opened(db) as engine:
+        data = stats(engine)
     if as_json:
         print_json(data)
         return
@@ -197,9 +200,10 @@ def check_command(as_json: JsonOption = False, db: DbOption = None) -> None:
     Example: motorsel catalog check
     """
     from motorsel.catalog.browse import flagged_report
-    from motorsel.catalog.db import open_engine
+    from motorsel.catalog.db import opened
 
-    data = flagged_report(open_engine(db))
+    with opened(db) as engine:
+        data = flagged_report(engine)
     if as_json:
         print_json(data)
         return
@@ -236,8 +240,9 @@ def export_command(
 
     Example: motorsel catalog export motors.csv --vendor maxon
     """
-    from motorsel.catalog.db import open_engine
+    from motorsel.catalog.db import opened
     from motorsel.catalog.export import export_csv
 
-    n = export_csv(open_engine(db), file, table=_table_name(table, False), vendor=vendor)  # type: ignore[arg-type]
+    with opened(db) as engine:
+        n = export_csv(engine, file, table=_table_name(table, False), vendor=vendor)  # type: ignore[arg-type]
     typer.echo(f"wrote {n} {_table_name(table, False)}s to {file}")

@@ -33,10 +33,10 @@ def upgrade_command(
     from motorsel.catalog import db as dbmod
 
     target = dbmod.resolve_url(db)
-    engine = dbmod.make_engine(target.url)
-    before = dbmod.current_revision(engine)
-    dbmod.upgrade(engine, revision)
-    after = dbmod.current_revision(engine)
+    with dbmod.raw_engine(db) as engine:
+        before = dbmod.current_revision(engine)
+        dbmod.upgrade(engine, revision)
+        after = dbmod.current_revision(engine)
     if before == after:
         typer.echo(f"{target.display}: already at revision {after}")
     else:
@@ -53,8 +53,8 @@ def current_command(db: DbOption = None) -> None:
     from motorsel.catalog import db as dbmod
 
     target = dbmod.resolve_url(db)
-    engine = dbmod.make_engine(target.url)
-    current = dbmod.current_revision(engine)
+    with dbmod.raw_engine(db) as engine:
+        current = dbmod.current_revision(engine)
     head = dbmod.head_revision()
     state = "up to date" if current == head else "run `motorsel db upgrade`"
     typer.echo(f"{target.display}: revision {current or 'none (empty)'}; motorsel needs {head} ({state})")
@@ -73,8 +73,8 @@ def downgrade_command(
     from motorsel.catalog import db as dbmod
 
     target = dbmod.resolve_url(db)
-    engine = dbmod.make_engine(target.url)
-    before = dbmod.current_revision(engine)
-    dbmod.downgrade(engine, revision)
-    after = dbmod.current_revision(engine)
+    with dbmod.raw_engine(db) as engine:
+        before = dbmod.current_revision(engine)
+        dbmod.downgrade(engine, revision)
+        after = dbmod.current_revision(engine)
     typer.echo(f"{target.display}: downgraded from {before or 'empty'} to {after or 'base (no tables)'}")

@@ -62,25 +62,25 @@ def _import(
 
     if on_error not in ("abort", "skip"):
         raise InputError(f"--on-error: {on_error!r} is not one of abort, skip")
-    from motorsel.catalog.db import open_engine
+    from motorsel.catalog.db import opened
     from motorsel.catalog.parse import parse_file, write_rejected_csv
     from motorsel.catalog.store import store_parsed
 
-    engine = open_engine(db)
-    results = []
-    for path in files:
-        parsed = parse_file(path, profile, on_error=on_error)  # type: ignore[arg-type]
-        res = store_parsed(engine, parsed, dry_run=dry_run, on_error=on_error)  # type: ignore[arg-type]
-        out = res.as_dict()
-        out["path"] = str(path)
-        out["rejected_file"] = None
-        if parsed.rejected and not dry_run:
-            dest = rejected_path(path)
-            write_rejected_csv(parsed, dest)
-            out["rejected_file"] = str(dest)
-        results.append(out)
-        if not as_json:
-            _print_result(out, parsed.rejected)
+    with opened(db) as engine:
+        results = []
+        for path in files:
+            parsed = parse_file(path, profile, on_error=on_error)  # type: ignore[arg-type]
+            res = store_parsed(engine, parsed, dry_run=dry_run, on_error=on_error)  # type: ignore[arg-type]
+            out = res.as_dict()
+            out["path"] = str(path)
+            out["rejected_file"] = None
+            if parsed.rejected and not dry_run:
+                dest = rejected_path(path)
+                write_rejected_csv(parsed, dest)
+                out["rejected_file"] = str(dest)
+            results.append(out)
+            if not as_json:
+                _print_result(out, parsed.rejected)
     if as_json:
         print_json({"dry_run": dry_run, "files": results})
 
