@@ -9,7 +9,7 @@ from __future__ import annotations
 import typer
 
 from motorsel import __version__
-from motorsel.cli import catalog, db, importcmd, paper, rank
+from motorsel.cli import catalog, db, explain, importcmd, paper, rank
 
 app = typer.Typer(
     name="motorsel",
@@ -41,6 +41,7 @@ def _root(
 
 
 app.command("rank")(rank.rank_command)
+app.command("explain")(explain.explain_command)
 app.command("import")(importcmd.import_command)
 app.add_typer(catalog.app, name="catalog")
 app.add_typer(db.app, name="db")
