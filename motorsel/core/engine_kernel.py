@@ -379,9 +379,11 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
     valid = _positive(q0) & _positive(n0) & _positive(i_rotor) & _positive(r_m) & _positive(v_n)
     valid &= np.isfinite(gh_inertia) & (gh_inertia >= 0.0) & _positive(gh_ratio)
 
+    all_valid = bool(np.all(valid))
+
     def clean(x: FloatArray) -> FloatArray:
         """``x`` where the row is valid, a harmless 1.0 elsewhere (those rows are zeroed at the end)."""
-        return np.where(valid, x, 1.0)
+        return x if all_valid else np.where(valid, x, 1.0)
 
     max_speed = motor(m.max_speed)
     speed_known = _positive(max_speed)
@@ -439,9 +441,11 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
     flagged = np.asarray(m.flagged, dtype=bool)[mi] if n_m else np.zeros(n, dtype=bool)
     if not move.include_flagged:
         reasons |= np.where(flagged, np.uint32(FLAGGED), np.uint32(0))
-    for name in _FLOAT_OUTPUTS:
-        out[name] = np.where(valid, out[name], 0.0)
-    unchecked = np.where(valid, unchecked, np.uint32(0)).astype(np.uint32)
+    invalid = np.flatnonzero(~valid)
+    if invalid.size:
+        for name in _FLOAT_OUTPUTS:
+            out[name][invalid] = 0.0
+        unchecked[invalid] = 0
     feasible = reasons == 0
 
     mass = motor(m.mass) + pair(pr.mass, 0.0)
