@@ -229,6 +229,10 @@ def _resolve(text: str, dimension: str) -> tuple[object | None, float, float, st
         return None, math.nan, math.nan, "not an angle unit"
     if dimension == "dimensionless" and is_angle:
         return None, math.nan, math.nan, "an angle, not a plain number"
+    if dimension in ("angular_velocity", "angular_acceleration") and not is_angle:
+        # pint treats the radian as dimensionless, so 1/s and Hz would silently read as rad/s: for a
+        # rotational speed they are ambiguous (rad/s or rev/s?), so say which one is meant.
+        return None, math.nan, math.nan, "ambiguous for a rotational speed (radians or revolutions?)"
     si = SI_UNITS[dimension]
     try:
         offset = float(reg.Quantity(0.0, unit).to(si or "dimensionless").magnitude)
