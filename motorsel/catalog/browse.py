@@ -43,8 +43,8 @@ def list_rows(
                 sel = sel.where(func.lower(model.kind) == kind.lower())
             for row in conn.execute(sel).mappings():
                 d = {"table": name, **dict(row)}
-                d.setdefault("flagged", False)
-                d["flagged"] = bool(d["flagged"])
+                if name == "motor":
+                    d["flagged"] = bool(d["flagged"])
                 out.append(d)
     return out
 
