@@ -198,7 +198,7 @@ def test_importing_units_does_not_import_pint() -> None:
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-@pytest.mark.parametrize("text", ["5 Hz", "5 1/s", "5 /s"])
+@pytest.mark.parametrize("text", ["5 Hz", "5 1/s", "5 kHz"])
 def test_rotational_speed_without_an_angle_is_ambiguous(text: str) -> None:
     # pint counts radians as dimensionless: without this check "5 Hz" would read as 5 rad/s (2 pi too small)
     with pytest.raises(UnitError, match=r"ambiguous for a rotational speed \(radians or revolutions\?\)"):
