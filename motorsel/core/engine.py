@@ -42,7 +42,8 @@ For each candidate, with motor inertia seen ``I_m`` (rotor + gearhead input iner
   (``psi_io`` for rated/time/mass/price, ``psi_ir`` for peak, ``psi_iav`` for average).
 
 Limits (each failure sets a bit of ``reasons``; missing catalogue data sets the bit in ``unchecked``
-instead, and the candidate is *not* counted as passing that check):
+instead: the check is reported as not made, never as passed.  ``feasible`` means "no failed check", so a
+feasible candidate can carry ``unchecked`` bits, which a caller must show next to it):
 
 * supply voltage ``U`` vs ``voltage_max``; without ``voltage_max``: ``k <= 1`` (the motor at most at its nominal
   voltage, i.e. ``U <= (1 + rho) V_n``);
