@@ -140,7 +140,7 @@ def write_transaction(engine: Engine) -> Iterator[Connection]:
     motorsel's writers.
     """
     from sqlalchemy import text
-    from sqlalchemy.exc import OperationalError
+    from sqlalchemy.exc import DBAPIError
 
     try:
         with engine.connect() as conn:
@@ -149,8 +149,10 @@ def write_transaction(engine: Engine) -> Iterator[Connection]:
                 if engine.dialect.name == "postgresql":
                     conn.execute(text("SELECT pg_advisory_xact_lock(7243001)"))
                 yield conn
-    except OperationalError as exc:
-        raise DatabaseError(f"database {display_url(str(engine.url))}: {exc.orig}") from None
+    except DBAPIError as exc:
+        raise DatabaseError(
+            f"database {display_url(str(engine.url))}: write failed, nothing was changed: {exc.orig}"
+        ) from None
 
 
 # --------------------------------------------------------------------------------------------- migrations
