@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from motorsel.core.catalog_arrays import CatalogArrays, GearheadPairArrays, MotorArrays
 
@@ -88,6 +89,44 @@ def small_catalog() -> CatalogArrays:
     return CatalogArrays(motors=motors, pairs=pairs)
 
 
+#: The per-candidate JSON keys, exactly as issue 4 lists them (typed from the issue, not from the code).
+ISSUE_KEYS = [
+    "rank",
+    "vendor",
+    "part_number",
+    "coupling",
+    "gearhead_vendor",
+    "gearhead_part_number",
+    "gear_ratio",
+    "eta",
+    "eta_opt",
+    "fit",
+    "T_m",
+    "tau_s",
+    "P_m",
+    "P_l",
+    "psi_m",
+    "psi_io",
+    "psi_ir",
+    "psi_iav",
+    "rho",
+    "series_resistance",
+    "voltage",
+    "voltage_fraction",
+    "stall_current",
+    "peak_current",
+    "peak_speed",
+    "peak_torque",
+    "input_power_stall",
+    "input_power_peak",
+    "input_power_avg",
+    "motor_dissipation_avg",
+    "min_move_time",
+    "feasible",
+    "reasons",
+]
+
+
 MOVE_TOML = """\
 # a small pick-and-place style move for the tests
 [load]
@@ -103,3 +142,26 @@ current_max = "10 A"
 objective = "rated"
 top = 15
 """
+
+
+@pytest.fixture(scope="session")
+def bundled_db_url(tmp_path_factory: pytest.TempPathFactory) -> str:
+    """URL of a SQLite database filled once per session with the bundled catalogues (first-use bootstrap)."""
+    from motorsel.catalog.db import open_engine
+
+    data_dir = tmp_path_factory.mktemp("bundled-db")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("MOTORSEL_DATA_DIR", str(data_dir))
+        mp.delenv("MOTORSEL_DB", raising=False)
+        engine = open_engine(None, bootstrap=True, progress=False)
+        url = engine.url.render_as_string(hide_password=False)
+        engine.dispose()
+    return url
+
+
+@pytest.fixture(scope="session")
+def bundled_catalog(bundled_db_url: str) -> CatalogArrays:
+    """The bundled catalogue as arrays (loaded once per session)."""
+    from motorsel.selection import load_catalog
+
+    return load_catalog(bundled_db_url)

@@ -9,46 +9,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
-from selection_helpers import MOVE_TOML, small_catalog
+from selection_helpers import ISSUE_KEYS, MOVE_TOML, small_catalog
 
 from motorsel.move import parse_move_text
 from motorsel.selection import CANDIDATE_KEYS, RankResult, apply_filter, rank
-
-ISSUE_KEYS = [
-    "rank",
-    "vendor",
-    "part_number",
-    "coupling",
-    "gearhead_vendor",
-    "gearhead_part_number",
-    "gear_ratio",
-    "eta",
-    "eta_opt",
-    "fit",
-    "T_m",
-    "tau_s",
-    "P_m",
-    "P_l",
-    "psi_m",
-    "psi_io",
-    "psi_ir",
-    "psi_iav",
-    "rho",
-    "series_resistance",
-    "voltage",
-    "voltage_fraction",
-    "stall_current",
-    "peak_current",
-    "peak_speed",
-    "peak_torque",
-    "input_power_stall",
-    "input_power_peak",
-    "input_power_avg",
-    "motor_dissipation_avg",
-    "min_move_time",
-    "feasible",
-    "reasons",
-]
 
 
 @pytest.fixture

@@ -12,18 +12,11 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from motorsel.cli._common import DbOption, JsonOption, cli_errors, console, err_console, print_json
+from motorsel.errors import MotorselError
 
 if TYPE_CHECKING:
     from motorsel.selection import RankResult
 
-RANK_HELP = """Rank every motor, motor + gearhead and direct-coupled motor of the catalogue for one move.
-
-MOVE is a TOML move file ([load] inertia, distance, time; optional [coupling], [drive], [duty], [filter],
-[rank]); see data/examples/.  Command-line options override the file.  Values with units are quoted
-text such as "48 V"; a bare number is SI.
-
-Example: motorsel rank data/examples/pick_and_place.toml --top 10 --voltage-max "24 V"
-"""
 
 
 @cli_errors
@@ -73,6 +66,41 @@ def rank_command(
         Path | None,
         typer.Option("--export", help="Also write the ranking to FILE (.xlsx, .csv or .json).", metavar="FILE"),
     ] = None,
+) -> None:
+    """Rank every motor, motor + gearhead and direct-coupled motor of the catalogue for one move.
+
+MOVE is a TOML move file ([load] inertia, distance, time; optional [coupling], [drive], [duty], [filter],
+[rank]); see data/examples/.  Command-line options override the file.  Values with units are quoted
+text such as "48 V"; a bare number is SI.
+
+Example: motorsel rank data/examples/pick_and_place.toml --top 10 --voltage-max "24 V"
+"""
+    try:
+        _rank(**locals())
+    except MotorselError as exc:
+        # printed here, escaped, because the messages contain "[load]"-style table names that rich
+        # would take for markup (cli_errors prints them as markup)
+        from rich.markup import escape
+
+        err_console().print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
+        raise typer.Exit(exc.exit_code) from None
+
+
+def _rank(
+    move_file: Path,
+    top: int | None,
+    objective: str | None,
+    include_infeasible: bool,
+    include_flagged: bool,
+    voltage_max: str | None,
+    current_max: str | None,
+    series_resistance: str | None,
+    kinds: str | None,
+    vendor: str | None,
+    dwell: str | None,
+    db: str | None,
+    as_json: bool,
+    export_file: Path | None,
 ) -> None:
     from motorsel import move as mv
     from motorsel.selection import load_catalog, rank

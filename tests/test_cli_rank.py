@@ -1,0 +1,193 @@
+"""``motorsel rank``: in-process (CliRunner) on the small typed catalogue, and the installed entry point on
+the bundled catalogue."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import openpyxl
+import pytest
+from selection_helpers import ISSUE_KEYS, MOVE_TOML, bundled_db_url, small_catalog  # noqa: F401
+from typer.testing import CliRunner
+
+from motorsel.cli import app
+
+
+@pytest.fixture
+def runner() -> CliRunner:
+    return CliRunner()
+
+
+@pytest.fixture
+def small(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Make the command read the small typed catalogue instead of a database."""
+    import motorsel.selection as sel
+
+    monkeypatch.setattr(sel, "load_catalog", lambda db=None, progress=False: small_catalog())
+
+
+@pytest.fixture
+def move_file(tmp_path: Path) -> Path:
+    p = tmp_path / "move.toml"
+    p.write_text(MOVE_TOML, encoding="utf-8")
+    return p
+
+
+def _invoke(runner: CliRunner, *args: str):
+    return runner.invoke(app, list(args), catch_exceptions=False)
+
+
+def test_table(runner: CliRunner, small: None, move_file: Path) -> None:
+    res = _invoke(runner, "rank", str(move_file))
+    assert res.exit_code == 0, res.output
+    out = res.output
+    assert "Move (" in out and "load power P_l = 11 W" in out
+    assert "supply ≤ 48 V; peak current ≤ 10 A; objective rated." in out
+    assert "maxon 110045" in out and "ideal gear 33.6:1" in out
+    assert "12 candidates evaluated (gear 4, gearhead 4, direct 4); 1 feasible; 1 shown" in out
+    assert "Rejected: peak current above the drive limit: 10;" in out
+
+
+def test_include_infeasible_lists_reasons(runner: CliRunner, small: None, move_file: Path) -> None:
+    res = _invoke(runner, "rank", str(move_file), "--include-infeasible", "--top", "0")
+    assert res.exit_code == 0, res.output
+    assert "rejected because" in res.output
+    assert "peak current 13.3 A > 10 A" in res.output
+    assert "12 shown." in res.output
+
+
+def test_json_exact_keys(runner: CliRunner, small: None, move_file: Path) -> None:
+    res = _invoke(runner, "rank", str(move_file), "--json", "--include-infeasible", "--top", "0")
+    assert res.exit_code == 0
+    doc = json.loads(res.output)
+    assert list(doc) == ["move", "evaluated", "feasible", "candidates"]
+    assert doc["evaluated"] == 12 and doc["feasible"] == 1
+    for c in doc["candidates"]:
+        assert list(c) == ISSUE_KEYS
+    assert doc["move"]["voltage_max"] == 48.0
+
+
+def test_overrides(runner: CliRunner, small: None, move_file: Path) -> None:
+    res = _invoke(
+        runner, "rank", str(move_file), "--json", "--top", "0",
+        "--voltage-max", "24 V", "--current-max", "100 A", "--kinds", "gear,direct",
+        "--series-resistance", "0.5", "--objective", "peak", "--vendor", "maxon", "--dwell", "1 s",
+    )  # fmt: skip
+    assert res.exit_code == 0, res.output
+    mv = json.loads(res.output)["move"]
+    assert mv["voltage_max"] == 24.0 and mv["current_max"] == 100.0
+    assert mv["kinds"] == ["gear", "direct"]
+    assert (mv["series_resistance"], mv["series_value"]) == ("rho", 0.5)
+    assert mv["objective"] == "peak" and mv["dwell"] == 1.0
+    assert mv["filter"]["vendors"] == ["maxon"]
+    cands = json.loads(res.output)["candidates"]
+    assert cands and all(c["coupling"] in ("gear", "direct") and c["rho"] == 0.5 for c in cands)
+
+
+def test_include_flagged(runner: CliRunner, small: None, move_file: Path) -> None:
+    res = _invoke(runner, "rank", str(move_file), "--json", "--include-flagged", "--top", "0")
+    parts = [c["part_number"] for c in json.loads(res.output)["candidates"]]
+    assert "@SUM(1+1)" in parts
+
+
+def test_export_xlsx(runner: CliRunner, small: None, move_file: Path, tmp_path: Path) -> None:
+    out = tmp_path / "rank.xlsx"
+    res = _invoke(runner, "rank", str(move_file), "--export", str(out), "--include-infeasible", "--top", "0")
+    assert res.exit_code == 0, res.output
+    assert f"wrote {out}" in res.output
+    wb = openpyxl.load_workbook(out)
+    assert wb["candidates"].freeze_panes == "A2"
+    assert wb["candidates"].max_row == 13
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--voltage-max", "48 A"], "--voltage-max = '48 A': unit 'A' is of the wrong dimension ([current]); "
+                                    "expected a unit of voltage such as V, mV"),
+        (["--kinds", "gear,belt"], "--kinds: unknown coupling kind 'belt'"),
+        (["--objective", "cheap"], "--objective = 'cheap': expected one of rated, peak, average, time, mass, price"),
+        (["--export", "x.pdf"], "--export x.pdf: unknown file type .pdf; use a name ending in .xlsx, .csv, .json"),
+    ],
+)  # fmt: skip
+def test_bad_options(runner: CliRunner, small: None, move_file: Path, args: list[str], message: str) -> None:
+    res = runner.invoke(app, ["rank", str(move_file), *args])
+    assert res.exit_code == 2
+    assert message in " ".join(res.output.split())
+    assert "Traceback" not in res.output
+
+
+def test_move_file_errors_exit_2_without_traceback(runner: CliRunner, small: None, tmp_path: Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text(MOVE_TOML.replace("inertia =", "inertai ="), encoding="utf-8")
+    res = runner.invoke(app, ["rank", str(bad)])
+    assert res.exit_code == 2
+    text = " ".join(res.output.split())
+    assert (
+        f"error: {bad} line 3: [load] inertai: unknown key; did you mean 'inertia'? "
+        "(valid keys in [load]: inertia, distance, time)"
+    ) in text
+    assert "Traceback" not in res.output
+
+    missing = tmp_path / "missing.toml"
+    res = runner.invoke(app, ["rank", str(missing)])
+    assert res.exit_code == 2
+    assert f"error: move file not found: {missing}" in " ".join(res.output.split())
+
+
+def test_help_has_example(runner: CliRunner) -> None:
+    res = runner.invoke(app, ["rank", "--help"])
+    assert res.exit_code == 0
+    assert "Example: motorsel rank" in res.output
+    for opt in ("--top", "--objective", "--include-infeasible", "--db", "--json", "--export", "--voltage-max"):
+        assert opt in res.output
+
+
+def test_cli_module_imports_no_heavy_library() -> None:
+    code = (
+        "import sys, motorsel.cli.rank; "
+        "heavy = [m for m in ('numpy', 'pandas', 'sqlalchemy', 'pint', 'scipy', 'matplotlib') if m in sys.modules]; "
+        "print(heavy)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
+# --------------------------------------------------------------------------------------------------
+# The real thing: the bundled catalogue through a database
+# --------------------------------------------------------------------------------------------------
+
+
+def test_in_process_on_bundled_catalogue(runner: CliRunner, bundled_db_url: str, move_file: Path) -> None:  # noqa: F811
+    res = _invoke(runner, "rank", str(move_file), "--db", bundled_db_url, "--json", "--top", "5")
+    assert res.exit_code == 0
+    doc = json.loads(res.output)
+    assert doc["evaluated"] > 60_000  # ~60,000 maxon gearhead pairs plus the others
+    assert 0 < doc["feasible"] < doc["evaluated"]
+    assert [c["rank"] for c in doc["candidates"]] == [1, 2, 3, 4, 5]
+    pm = [c["P_m"] for c in doc["candidates"]]
+    assert pm == sorted(pm)
+
+
+@pytest.mark.slow
+def test_installed_entry_point_first_use(tmp_path: Path, move_file: Path) -> None:
+    """The console script, a fresh default database (first-use bootstrap on stderr), table on stdout."""
+    exe = shutil.which("motorsel", path=str(Path(sys.executable).parent))
+    assert exe, "the motorsel console script is not installed next to this python"
+    env = dict(os.environ, MOTORSEL_DATA_DIR=str(tmp_path / "data"), XDG_DATA_HOME=str(tmp_path / "xdg"))
+    env.pop("MOTORSEL_DB", None)
+    proc = subprocess.run([exe, "rank", str(move_file), "--top", "3"], env=env, capture_output=True, text=True,
+                          timeout=300, cwd=tmp_path)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert "candidates evaluated" in proc.stdout
+    assert "Traceback" not in proc.stderr
+    assert (tmp_path / "data" / "motorsel.sqlite").exists()
+    bad = subprocess.run([exe, "rank", str(tmp_path / "nope.toml")], env=env, capture_output=True, text=True,
+                         timeout=60)  # fmt: skip
+    assert bad.returncode == 2
+    assert "move file not found" in bad.stderr and "Traceback" not in bad.stderr
