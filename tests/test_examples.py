@@ -1,0 +1,88 @@
+"""Every move file in ``data/examples`` runs on the bundled catalogue and shows what its comment claims."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from selection_helpers import bundled_catalog, bundled_db_url  # noqa: F401
+from typer.testing import CliRunner
+
+from motorsel.cli import app
+from motorsel.core.catalog_arrays import CatalogArrays
+from motorsel.selection import rank
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "data" / "examples"
+FILES = sorted(EXAMPLES.glob("*.toml"))
+
+
+def test_the_four_examples_exist() -> None:
+    names = {p.stem for p in FILES}
+    assert {"pick_and_place", "disk_drive_seek", "series_resistance_slow_move", "direct_drive_table"} <= names
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
+def test_example_runs_in_the_cli(path: Path, bundled_db_url: str) -> None:  # noqa: F811
+    text = path.read_text(encoding="utf-8")
+    assert text.startswith("# "), "each example starts with a comment saying what it shows"
+    assert "What you see" in text
+    res = CliRunner().invoke(app, ["rank", str(path), "--db", bundled_db_url], catch_exceptions=False)
+    assert res.exit_code == 0, res.output
+    assert "candidates evaluated" in res.output
+    doc = json.loads(
+        CliRunner().invoke(app, ["rank", str(path), "--db", bundled_db_url, "--json"], catch_exceptions=False).output
+    )
+    assert doc["feasible"] > 0
+    assert doc["candidates"][0]["rank"] == 1
+
+
+def test_pick_and_place(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    r = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog)
+    c = r.candidates
+    assert len(c) == 30
+    assert c[0]["coupling"] == "gear" and c[0]["vendor"] == "FAULHABER"
+    gearheads = [x for x in c if x["coupling"] == "gearhead"]
+    assert gearheads, "the first catalogue gearhead should be within the file's top 30"
+    assert gearheads[0]["fit"] > 1.0
+    full = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog, top=0).candidates
+    assert {"gear", "gearhead", "direct"} <= {x["coupling"] for x in full}
+    reasons = r.rejected_by_reason()
+    top3 = list(reasons)[:3]
+    assert "peak output torque above the gearhead's max intermittent torque" in top3
+    assert "peak current above the drive limit" in top3
+    # the dwell makes the thermal check run: some candidates are checked for it (not all unchecked)
+    assert r.move.dwell == pytest.approx(0.140)
+    assert r.unchecked_by_reason().get("average dissipation above the motor's thermal limit", 0) < r.evaluated
+
+
+def test_disk_drive_seek(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    r = rank(EXAMPLES / "disk_drive_seek.toml", bundled_catalog)
+    c = r.candidates
+    assert r.move.objective == "peak"
+    peak = [x["input_power_peak"] for x in c]
+    assert peak == sorted(peak)
+    assert all(x["gear_ratio"] <= 3.0 for x in c)
+    assert all(0.2 <= x["eta"] <= 0.35 for x in c)
+    assert all(x["tau_s"] < 10 for x in c)
+    assert next(iter(r.rejected_by_reason())) == "supply voltage above the limit"
+
+
+def test_series_resistance_pays(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    auto = rank(EXAMPLES / "series_resistance_slow_move.toml", bundled_catalog)
+    none = rank(EXAMPLES / "series_resistance_slow_move.toml", bundled_catalog, series_resistance="none")
+    best_auto, best_none = auto.candidates[0], none.candidates[0]
+    assert best_auto["rho"] > 0.5
+    assert best_none["rho"] == 0.0
+    assert best_auto["P_m"] < 0.9 * best_none["P_m"]  # a smaller motor makes the move
+    assert auto.feasible > none.feasible
+    assert all(x["tau_s"] > 50 for x in auto.candidates[:2])
+
+
+def test_direct_drive_table(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    r = rank(EXAMPLES / "direct_drive_table.toml", bundled_catalog)
+    c = r.candidates
+    assert {x["coupling"] for x in c} == {"direct"}
+    assert all(x["gear_ratio"] == 1.0 for x in c)
+    assert all(x["eta"] < 0.01 and x["fit"] > 1.5 for x in c)
+    assert all(x["P_m"] > x["P_l"] for x in c)
