@@ -62,12 +62,10 @@ req = load_move({str(move)!r})
 t5 = time.perf_counter()
 res = rank(req, cat)
 t6 = time.perf_counter()
-from rich.console import Console
+import contextlib
 import motorsel.cli.rank as cr
-import motorsel.cli._common as cc
-cc_console = cc.console
-cr.console = lambda: Console(file=io.StringIO(), width=180)
-cr.render(res)
+with contextlib.redirect_stdout(io.StringIO()):
+    cr.render(res)
 t7 = time.perf_counter()
 n = len(res.engine)
 print(f"  import numpy + sqlalchemy     {{t1 - t0:6.3f}} s")
