@@ -191,3 +191,20 @@ def test_installed_entry_point_first_use(tmp_path: Path, move_file: Path) -> Non
                          timeout=60)  # fmt: skip
     assert bad.returncode == 2
     assert "move file not found" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_filter_that_leaves_nothing(runner: CliRunner, small: None, move_file: Path) -> None:
+    res = _invoke(runner, "rank", str(move_file), "--vendor", "nobody")
+    assert res.exit_code == 0
+    text = " ".join(res.output.split())
+    assert "No candidates to evaluate: the catalogue (after the move's filter) is empty." in text
+    assert "0 candidates evaluated" in text
+    assert "Left out by [filter]: 4 motors, 4 pairs." in text
+
+
+def test_nothing_feasible(runner: CliRunner, small: None, move_file: Path) -> None:
+    res = _invoke(runner, "rank", str(move_file), "--current-max", "1 mA")
+    assert res.exit_code == 0
+    text = " ".join(res.output.split())
+    assert "No candidate makes this move within the limits. Try --include-infeasible to see why." in text
+    assert "0 feasible" in text

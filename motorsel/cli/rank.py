@@ -173,8 +173,11 @@ def render(result: RankResult) -> None:
         for row in table_rows(result, idx, with_reasons=with_reasons):
             table.add_row(*row)
         out.print(table)
+    elif result.evaluated == 0:
+        out.print("[bold]No candidates to evaluate:[/] the catalogue (after the move's filter) is empty.")
     else:
-        out.print("[bold]No candidate makes this move within the limits.[/] Try --include-infeasible to see why.")
+        hint = "" if result.include_infeasible else " Try --include-infeasible to see why."
+        out.print(f"[bold]No candidate makes this move within the limits.[/]{hint}")
     out.print(footer_text(result), soft_wrap=True)
 
 
