@@ -6,6 +6,7 @@ Real subprocesses (``python -m motorsel import``) on one SQLite file; the store'
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -13,6 +14,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+from catalog_db_helpers import fresh_pg_url
 from sqlalchemy import func, select, text
 
 from motorsel.catalog import db
@@ -26,13 +29,13 @@ FAULHABER = CATALOGS / "mgdb_faulhaber_motors.csv"
 ALLIED = CATALOGS / "mgdb_allied_motion_motors.csv"
 
 
-def _start(url: str, path: Path, sleep: float | None = None) -> subprocess.Popen:
+def _start(url: str, path: Path, sleep: float | None = None, *extra: str) -> subprocess.Popen:
     env = dict(os.environ)
     env.pop(SLEEP_HOOK_ENV, None)
     if sleep is not None:
         env[SLEEP_HOOK_ENV] = str(sleep)
     return subprocess.Popen(
-        [sys.executable, "-m", "motorsel", "import", str(path), "--db", url],
+        [sys.executable, "-m", "motorsel", "import", str(path), "--db", url, *extra],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -100,3 +103,27 @@ def test_killed_import_leaves_the_database_as_it_was(tmp_path):
     )
     assert again.returncode == 0, again.stderr
     assert _counts(url) == {"Allied Motion": 148, "maxon": 641, "batches": 2}
+
+
+@pytest.mark.postgres
+def test_the_same_file_imported_twice_at_once_on_postgresql(tmp_path):
+    """The advisory lock serialises the two: the second waits, then finds the file already imported
+    (without the lock both would insert the same 641 rows and one would hit the unique constraint)."""
+    url, cleanup = fresh_pg_url()
+    try:
+        first = _start(url, MAXON, 2.0)  # holds motorsel's advisory lock inside its transaction
+        _wait_for_hook(first)
+        second = _start(url, MAXON, None, "--json")
+        _, err1 = first.communicate(timeout=120)
+        out2, err2 = second.communicate(timeout=120)
+        assert first.returncode == 0, err1
+        assert second.returncode == 0, err2
+        assert json.loads(out2)["files"][0]["status"] == "unchanged"
+        engine = db.make_engine(url)
+        with engine.connect() as conn:
+            got = dict(conn.execute(select(Motor.vendor, func.count()).group_by(Motor.vendor)).all())
+            batches = conn.execute(select(func.count()).select_from(ImportBatch)).scalar_one()
+        engine.dispose()
+        assert got == {"maxon": 641} and batches == 1
+    finally:
+        cleanup()

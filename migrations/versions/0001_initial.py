@@ -52,9 +52,9 @@ def upgrade() -> None:
     op.create_table(
         "import_batches",
         sa.Column("id", sa.Integer(), nullable=False),
-        sa.Column("file_name", sa.String(500), nullable=False),
+        sa.Column("file_name", sa.String(1000), nullable=False),
         sa.Column("sha256", sa.String(64), nullable=False),
-        sa.Column("profile", sa.String(200), nullable=False),
+        sa.Column("profile", sa.String(1000), nullable=False),
         sa.Column("table_kind", sa.String(20), nullable=False),
         sa.Column("imported_at", sa.DateTime(timezone=True), nullable=False),
         sa.Column("n_rows", sa.Integer(), nullable=False),

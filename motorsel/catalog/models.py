@@ -41,9 +41,9 @@ class ImportBatch(Base):
     __tablename__ = "import_batches"
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
-    file_name: Mapped[str] = mapped_column(String(500))
+    file_name: Mapped[str] = mapped_column(String(1000))
     sha256: Mapped[str] = mapped_column(String(64), index=True)
-    profile: Mapped[str] = mapped_column(String(200))
+    profile: Mapped[str] = mapped_column(String(1000))
     table_kind: Mapped[str] = mapped_column(String(20))  # motor | gearhead | compatibility
     imported_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
     n_rows: Mapped[int] = mapped_column(Integer)  # data rows in the file
