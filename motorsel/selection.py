@@ -279,7 +279,8 @@ class RankResult:
 
     def to_dataframe(self, *, all_candidates: bool = False) -> pd.DataFrame:
         """The listed candidates as a pandas DataFrame (SI; columns: the JSON keys plus ``name``,
-        ``gearhead_kind``, ``margin``, ``required_rated_power``, ``mass``, ``price``, ``unchecked``).
+        ``gearhead_kind``, ``margin``, ``required_rated_power``, ``mass``, ``price``, ``unchecked``);
+        ``df.attrs["units"]`` maps each column to its SI unit ("" for dimensionless and text).
 
         Parameters
         ----------
@@ -295,6 +296,7 @@ class RankResult:
             idx = self.indices()
         df = pd.DataFrame(self.columns(idx))
         df["rank"] = df["rank"].astype("Int64")
+        df.attrs["units"] = {k: UNITS[k] for k in df.columns}
         return df
 
     def move_dict(self) -> dict[str, Any]:

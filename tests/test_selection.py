@@ -118,6 +118,7 @@ def test_dataframe(move_file: Path) -> None:
     row = df[df["gearhead_part_number"] == "203113"].iloc[0]
     assert row["mass"] == pytest.approx(0.480 + 0.26)
     assert len(r.to_dataframe(all_candidates=True)) == 12
+    assert df.attrs["units"]["T_m"] == "s" and df.attrs["units"]["peak_speed"] == "rad/s"
 
 
 def test_accepts_movespec_dict_and_request(move_file: Path) -> None:
