@@ -1,0 +1,267 @@
+"""The five pictures of ``motorsel explain`` (matplotlib, Agg; imported only when pictures are drawn).
+
+Each ``figure_*`` function draws from :class:`motorsel.explain.Explanation` curves only (no physics here)
+and tags every data line with a ``gid`` naming the curve it shows, so tests can read the drawn arrays back.
+:func:`plot_explanation` writes all five as PNG and SVG.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from motorsel.errors import InputError
+from motorsel.plots.paper_figs import _new_figure, _save
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from motorsel.explain import Explanation
+
+RPM = 60.0 / (2.0 * math.pi)
+NAMES: tuple[str, ...] = ("move", "speed_torque", "ratio_sweep", "series_sweep", "fig3")
+"""File stems of the pictures, in the issue's order (1..5)."""
+
+_OBJ_COLOURS = {"rated": "tab:blue", "peak": "tab:red", "average": "tab:green"}
+
+
+def _title(ex: Explanation) -> str:
+    c = ex.candidate
+    who = f"{c['vendor']} {c['part_number']}"
+    if c["coupling"] == "gearhead":
+        how = f"+ {c['gearhead_vendor']} {c['gearhead_part_number']} ({c['gear_ratio']:.4g}:1)"
+    elif c["coupling"] == "gear":
+        how = f"ideal gear {c['gear_ratio']:.4g}:1"
+    else:
+        how = "direct"
+    if c["rho"] > 0:
+        how += f", series R {c['series_resistance']:.3g} Ω (ρ = {c['rho']:.3g})"
+    m = ex.move
+    return f"{who}, {how}; {math.degrees(m.distance):.4g}° in {m.move_time * 1e3:.4g} ms"
+
+
+def _line(ax, x, y, gid: str, **kw):
+    (ln,) = ax.plot(x, y, **kw)
+    ln.set_gid(gid)
+    return ln
+
+
+def figure_move(ex: Explanation) -> Figure:
+    """Picture 1: motor speed, position, current and supply power against time, reversal marked."""
+    mv = ex.curves["move"]
+    t = mv["time"] * 1e3
+    fig = _new_figure(7.5, 8.0)
+    axes = fig.subplots(4, 1, sharex=True)
+    panels = (
+        ("motor_speed", RPM, "motor speed [rpm]", "tab:blue"),
+        ("position", 180.0 / math.pi, "load position [°]", "tab:purple"),
+        ("current", 1.0, "current [A]", "tab:red"),
+        ("supply_power", 1.0, "supply power [W]", "tab:orange"),
+    )
+    for ax, (key, scale, label, colour) in zip(axes, panels, strict=True):
+        _line(ax, t, mv[key] * scale, key, color=colour, lw=1.6)
+        ax.axvline(mv["reversal_time"] * 1e3, color="0.4", ls="--", lw=0.9)
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.35)
+    axes[0].annotate(
+        f"reversal at {mv['reversal_time'] * 1e3:.3g} ms (α_r = {mv['reversal_alpha']:.3f})",
+        (mv["reversal_time"] * 1e3, 0.0),
+        xytext=(-6, 6),
+        textcoords="offset points",
+        ha="right",
+        va="bottom",
+        fontsize=8,
+        color="0.25",
+    )
+    axes[1].axhline(math.degrees(ex.move.distance), color="0.5", lw=0.8, ls=":")
+    axes[2].axhline(0.0, color="0.5", lw=0.8)
+    if ex.move.current_max is not None:
+        for s in (1, -1):
+            axes[2].axhline(s * ex.move.current_max, color="tab:red", lw=0.8, ls=":")
+        axes[2].annotate("drive current limit", (0, -ex.move.current_max), xytext=(4, 3), textcoords="offset points",
+                         fontsize=8, color="tab:red")  # fmt: skip
+    pav = ex.candidate["input_power_avg"]
+    axes[3].axhline(pav, color="tab:orange", lw=0.8, ls=":")
+    axes[3].annotate(f"average {pav:.3g} W", (0, pav), xytext=(4, 3), textcoords="offset points", fontsize=8)
+    axes[-1].set_xlabel("time [ms]")
+    axes[-1].set_xlim(0.0, ex.move.move_time * 1e3)
+    fig.suptitle(f"1  The move against time\n{_title(ex)}", fontsize=10)
+    return fig
+
+
+def figure_speed_torque(ex: Explanation) -> Figure:
+    """Picture 2: the operating path on the motor's speed-torque plane, with its lines and the limits."""
+    st = ex.curves["speed_torque"]
+    mq = 1e3  # N m -> mN m
+    fig = _new_figure(7.5, 5.5)
+    ax = fig.subplots()
+    _line(ax, st["line_torque_forward"] * mq, st["line_speed"] * RPM, "line_forward", color="0.35", lw=1.0,
+          label=f"motor line at +{st['applied_voltage']:.3g} V / −{st['applied_voltage']:.3g} V")  # fmt: skip
+    _line(ax, st["line_torque_reverse"] * mq, st["line_speed"] * RPM, "line_reverse", color="0.35", lw=1.0)
+    _line(ax, st["limit_line_torque"] * mq, st["limit_line_speed"] * RPM, "limit_line", color="0.6", lw=1.0,
+          ls="--", label=f"motor line at the voltage limit {st['limit_voltage']:.3g} V")  # fmt: skip
+    _line(ax, st["path_torque"] * mq, st["path_speed"] * RPM, "path", color="tab:blue", lw=2.4,
+          label="operating path (accelerate, reverse, brake)")  # fmt: skip
+    tq, sp = st["path_torque"] * mq, st["path_speed"] * RPM
+    ax.plot([tq[0]], [sp[0]], "o", color="tab:green", ms=6, label="start")
+    ax.plot([tq[-1]], [sp[-1]], "s", color="tab:red", ms=6, label="end (at rest)")
+    if math.isfinite(st["max_speed"]):
+        ax.axhline(st["max_speed"] * RPM, color="tab:purple", ls=":", lw=1.2, label="motor max speed")
+    if st["current_limit_torque"] is not None:
+        for s in (1, -1):
+            ax.axvline(s * st["current_limit_torque"] * mq, color="tab:red", ls=":", lw=1.2,
+                       label="drive current limit (k_t I_max)" if s > 0 else None)  # fmt: skip
+    ax.axvline(0.0, color="0.5", lw=0.6)
+    top = max(float(np.max(st["limit_line_speed"])), float(np.max(sp))) * RPM
+    if math.isfinite(st["max_speed"]) and st["max_speed"] * RPM < 1.6 * top:
+        top = max(top, st["max_speed"] * RPM)
+    ax.set_ylim(0.0, top * 1.08)
+    span = max(float(np.max(np.abs(tq))), float(np.max(np.abs(st["limit_line_torque"] * mq))))
+    left = min(float(np.min(tq)), float(np.min(st["line_torque_reverse"] * mq)))
+    if st["current_limit_torque"] is not None and st["current_limit_torque"] * mq < 1.5 * abs(left):
+        left = min(left, -st["current_limit_torque"] * mq)
+        span = max(span, st["current_limit_torque"] * mq)
+    ax.set_xlim(left * 1.1, span * 1.1)
+    ax.set_xlabel("motor torque [mN·m]")
+    ax.set_ylabel("motor speed [rpm]")
+    ax.grid(True, alpha=0.35)
+    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    fig.suptitle(f"2  Operating path on the speed-torque plane\n{_title(ex)}", fontsize=10)
+    return fig
+
+
+def figure_ratio_sweep(ex: Explanation) -> Figure:
+    """Picture 3: minimum move time at the voltage limit against gear ratio, with the catalogue gearheads."""
+    rs = ex.curves["ratio_sweep"]
+    fig = _new_figure(7.5, 5.5)
+    ax = fig.subplots()
+    _line(ax, rs["ratio"], rs["min_move_time"] * 1e3, "ideal_gear", color="tab:blue", lw=1.8,
+          label="ideal gear (rotor inertia only)")  # fmt: skip
+    gh = rs["gearheads"]
+    if len(gh["ratio"]):
+        ok = np.asarray(gh["feasible"], dtype=bool)
+        r, tm = np.asarray(gh["ratio"]), np.asarray(gh["min_move_time"]) * 1e3
+        if ok.any():
+            p = ax.plot(r[ok], tm[ok], "o", color="tab:green", ms=5, label="catalogue gearhead, feasible")[0]
+            p.set_gid("gearheads_feasible")
+        if (~ok).any():
+            p = ax.plot(r[~ok], tm[~ok], "x", color="tab:red", ms=5, label="catalogue gearhead, rejected")[0]
+            p.set_gid("gearheads_rejected")
+    ax.axhline(rs["move_time"] * 1e3, color="0.3", ls="--", lw=1.0, label=f"required T_s = {rs['move_time'] * 1e3:.4g} ms")
+    ax.axvline(rs["optimum_ratio"], color="tab:blue", ls=":", lw=1.2,
+               label=f"fastest ideal ratio {rs['optimum_ratio']:.3g}:1 ({rs['optimum_time'] * 1e3:.3g} ms)")  # fmt: skip
+    ax.axvline(rs["inertia_match_ratio"], color="tab:purple", ls="-.", lw=1.0,
+               label=f"inertia match √(I_l/I_m) = {rs['inertia_match_ratio']:.3g}")  # fmt: skip
+    ax.plot([rs["candidate_ratio"]], [rs["candidate_time"] * 1e3], "*", color="tab:orange", ms=14, mec="k",
+            label=f"this candidate {rs['candidate_ratio']:.3g}:1 ({rs['candidate_time'] * 1e3:.3g} ms)")  # fmt: skip
+    ax.axvspan(rs["ratio_min"], rs["ratio_max"], color="tab:blue", alpha=0.05, label="allowed free-gear range")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(float(rs["ratio"][0]), float(rs["ratio"][-1]))
+    y = rs["min_move_time"] * 1e3
+    lo = min(float(np.min(y)), rs["move_time"] * 1e3)
+    ax.set_ylim(lo * 0.8, max(lo * 20.0, rs["move_time"] * 1e3 * 3.0))
+    ax.set_xlabel("gear ratio G (motor turns per load turn)")
+    ax.set_ylabel("minimum move time at the voltage limit [ms]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="upper center", fontsize=8, framealpha=0.9)
+    fig.suptitle(f"3  Minimum move time against gear ratio\n{_title(ex)}", fontsize=10)
+    return fig
+
+
+def figure_series_sweep(ex: Explanation) -> Figure:
+    """Picture 4: required rated power and motor dissipation against series resistance ratio ``rho``."""
+    ss = ex.curves["series_sweep"]
+    fig = _new_figure(7.5, 6.5)
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    rho = ss["rho"]
+    _line(ax1, rho, ss["required_rated_power"], "required_rated_power", color="tab:blue", lw=1.8,
+          label="rated power the motor needs, k² P_m")  # fmt: skip
+    ax1.axhline(ss["rated_power"], color="0.35", ls="--", lw=1.0, label=f"this motor's P_m = {ss['rated_power']:.3g} W")
+    ax1.set_ylabel("rated power [W]")
+    _line(ax2, rho, ss["motor_dissipation_avg"], "motor_dissipation_avg", color="tab:red", lw=1.8,
+          label="average motor dissipation" + (" over the cycle" if ss["duty_factor"] < 1 else ""))  # fmt: skip
+    _line(ax2, rho, ss["resistor_dissipation_move"] * ss["duty_factor"], "resistor_dissipation", color="tab:orange",
+          lw=1.2, ls="--", label="average dissipation in the series resistor")  # fmt: skip
+    ax2.set_ylabel("power [W]")
+    ax2.set_xlabel("series resistance ratio ρ = R_e / R_m")
+    for ax in (ax1, ax2):
+        ax.axvline(ss["candidate_rho"], color="tab:green", ls=":", lw=1.2, label=f"this candidate ρ = {ss['candidate_rho']:.3g}")
+        ax.grid(True, alpha=0.35)
+        ax.legend(fontsize=8, framealpha=0.9)
+        ax.set_ylim(bottom=0.0)
+    ax2.set_xlim(0.0, float(rho[-1]))
+    fig.suptitle(f"4  Series resistance: what the motor needs and dissipates\n{_title(ex)}", fontsize=10)
+    return fig
+
+
+def figure_fig3(ex: Explanation) -> Figure:
+    """Picture 5: the candidate's ``(tau_s*, eta)`` on the paper's Fig. 3 optimum curves."""
+    f3 = ex.curves["fig3"]
+    fig = _new_figure(7.5, 5.5)
+    ax = fig.subplots()
+    labels = {"rated": "1: optimum for rated power ψ_io", "peak": "2: optimum for peak input ψ_ir",
+              "average": "3: optimum for average input ψ_iav"}  # fmt: skip
+    for obj, eta in f3["eta_opt"].items():
+        _line(ax, f3["tau_s"], eta, f"eta_opt_{obj}", color=_OBJ_COLOURS[obj], lw=1.6, label=labels[obj])
+    ax.plot([f3["candidate_tau_s"]], [f3["candidate_eta"]], "*", color="tab:orange", ms=15, mec="k",
+            label=f"this candidate: τ_s* = {f3['candidate_tau_s']:.3g}, η = {f3['candidate_eta']:.3g}")  # fmt: skip
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(float(f3["tau_s"][0]), float(f3["tau_s"][-1]))
+    lo = min(min(float(np.min(e)) for e in f3["eta_opt"].values()), f3["candidate_eta"])
+    ax.set_ylim(max(lo * 0.5, 1e-6), 1.05)
+    ax.set_xlabel("normalised move time τ_s* = T_s / ((1 + ρ) T_m)")
+    ax.set_ylabel("inertia ratio η = G² I_m / (I_l + G² I_m)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8, framealpha=0.9)
+    fig.suptitle(f"5  The candidate on the paper's Fig. 3\n{_title(ex)}", fontsize=10)
+    return fig
+
+
+FIGURES = {
+    "move": figure_move,
+    "speed_torque": figure_speed_torque,
+    "ratio_sweep": figure_ratio_sweep,
+    "series_sweep": figure_series_sweep,
+    "fig3": figure_fig3,
+}
+
+
+def check_out_dir(out: str | os.PathLike[str]) -> Path:
+    """``out`` as a Path, created if missing; InputError if it is a file or cannot be created/written."""
+    p = Path(out)
+    if p.exists() and not p.is_dir():
+        raise InputError(f"--out {str(p)!r}: is not a directory")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"--out {str(p)!r}: cannot create the directory ({exc.strerror or exc})") from None
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise InputError(f"--out {str(p)!r}: directory is not writable")
+    return p
+
+
+def plot_explanation(ex: Explanation, out: str | os.PathLike[str], formats: tuple[str, ...] = ("png", "svg")) -> list[Path]:
+    """Write the five pictures to directory ``out`` as ``explain_<n>_<name>.<fmt>``.
+
+    Returns
+    -------
+    list of Path
+        The files written, in picture order.
+    """
+    d = check_out_dir(out)
+    written = []
+    for n, name in enumerate(NAMES, start=1):
+        fig = FIGURES[name](ex)
+        for fmt in formats:
+            written.append(_save(fig, d / f"explain_{n}_{name}.{fmt}"))
+    return written
+
+
+__all__ = ["FIGURES", "NAMES", "check_out_dir", "figure_fig3", "figure_move", "figure_ratio_sweep",
+           "figure_series_sweep", "figure_speed_torque", "plot_explanation"]  # fmt: skip
