@@ -183,12 +183,7 @@ def test_export_then_import_round_trips_every_value(tmp_path, table):
         vb = b[key]
         for name, x in va.items():
             y = vb[name]
-            if name in _DERIVABLE and x is not None and y is None:
-                continue
             assert x == y or (isinstance(x, float) and math.isnan(x) and math.isnan(y)), (key, name, x, y)
-
-
-_DERIVABLE: set[str] = set()
 
 
 def _rows(url: str, table: str) -> dict:
