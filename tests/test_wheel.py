@@ -7,6 +7,7 @@ the repository with only the installed copy on ``PYTHONPATH``.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import subprocess
@@ -25,13 +26,15 @@ pytestmark = pytest.mark.slow
 def installed(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("wheel")
     dist = root / "dist"
-    subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(dist), str(REPO)],
-        check=True,
+    # offline when hatchling is installed in this environment; else pip fetches it (build isolation)
+    isolation = [] if importlib.util.find_spec("hatchling") is None else ["--no-build-isolation"]
+    built = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", *isolation, "-q", "-w", str(dist), str(REPO)],
         capture_output=True,
         text=True,
         timeout=300,
     )
+    assert built.returncode == 0, built.stderr
     (wheel,) = dist.glob("motorsel-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     assert "motorsel/_data/migrations/env.py" in names
