@@ -1,8 +1,257 @@
-"""`motorsel explain` (work in progress)."""
+"""``motorsel explain VENDOR PART MOVE.toml``: one candidate's move in numbers and pictures.
+
+Only typer (and the light ``_common``) at module level; the library, numpy, rich and matplotlib are
+imported inside the command.
+"""
 
 from __future__ import annotations
 
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
 
-def explain_command() -> None:
-    """Explain one candidate for a move (not yet implemented)."""
-    raise SystemExit("not implemented")
+import typer
+
+from motorsel.cli._common import DbOption, JsonOption, cli_errors, console, err_console, print_json
+
+if TYPE_CHECKING:
+    from motorsel.explain import Explanation
+
+EXPLAIN_HELP = """Explain one motor (with a gearhead, a fixed ratio, direct, or the best free ideal gear) for a move.
+
+Prints the datasheet values used, the derived T_m, P_m, tau_s, P_l, the coupling and eta, the two phases of
+the move, currents, powers and each limit with its margin, how the same setup serves other distances and
+times, and the optimum motor inertia for direct drive.  With --out DIR, also writes five pictures (PNG and
+SVG): the move against time, the speed-torque path, move time against gear ratio, series resistance, and
+the candidate on the paper's Fig. 3.
+
+Example: motorsel explain maxon 148867 data/examples/pick_and_place.toml --gearhead maxon 203115 --out figs
+"""
+
+
+@cli_errors
+def explain_command(
+    vendor: Annotated[str, typer.Argument(metavar="VENDOR", help="Motor vendor, e.g. maxon.", show_default=False)],
+    part_number: Annotated[str, typer.Argument(metavar="PART", help="Motor part number.", show_default=False)],
+    move_file: Annotated[Path, typer.Argument(metavar="MOVE.toml", help="The move file (TOML).", show_default=False)],
+    gearhead: Annotated[
+        tuple[str, str] | None,
+        typer.Option("--gearhead", metavar="VENDOR PART", help="A compatible catalogue gearhead.", show_default=False),
+    ] = None,
+    ratio: Annotated[
+        float | None, typer.Option("--ratio", help="A fixed ideal gear ratio G (motor turns per load turn).")
+    ] = None,
+    direct: Annotated[bool, typer.Option("--direct", help="Couple the load directly to the motor shaft.")] = False,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Write the five pictures (PNG and SVG) into DIR.", metavar="DIR")
+    ] = None,
+    distance: Annotated[
+        str | None, typer.Option("--distance", help='Override the move distance, e.g. "180 deg".', show_default=False)
+    ] = None,
+    time: Annotated[
+        str | None, typer.Option("--time", help='Override the move time, e.g. "80 ms".', show_default=False)
+    ] = None,
+    as_json: JsonOption = False,
+    db: DbOption = None,
+) -> None:
+    from motorsel import move as mv
+    from motorsel.errors import InputError
+    from motorsel.explain import Coupling, explain
+
+    chosen = [name for name, on in (("--gearhead", gearhead is not None), ("--ratio", ratio is not None),
+                                    ("--direct", direct)) if on]  # fmt: skip
+    if len(chosen) > 1:
+        raise InputError(f"{' and '.join(chosen)}: give at most one of --gearhead, --ratio, --direct")
+    if gearhead is not None:
+        coupling = Coupling("gearhead", gearhead_vendor=gearhead[0], gearhead_part_number=gearhead[1])
+    elif ratio is not None:
+        if not (math.isfinite(ratio) and ratio > 0):
+            raise InputError(f"--ratio {ratio:g}: expected a gear ratio > 0 (motor turns per load turn)")
+        coupling = Coupling("gear", ratio=ratio)
+    elif direct:
+        coupling = Coupling("direct")
+    else:
+        coupling = Coupling("gear")
+    request = mv.load_move(move_file)
+    d = mv.parse_positive_quantity(distance, "angle", "--distance") if distance is not None else None
+    t = mv.parse_positive_quantity(time, "time", "--time") if time is not None else None
+    if out is not None:
+        from motorsel.plots.explain_figs import check_out_dir
+
+        check_out_dir(out)
+    ex = explain(request, vendor, part_number, db, coupling=coupling, distance=d, move_time=t)
+    if out is not None:
+        from motorsel.plots.explain_figs import plot_explanation
+
+        written = plot_explanation(ex, out)
+        err_console().print(f"wrote {len(written)} pictures to {out}", soft_wrap=True)
+    if as_json:
+        print_json(ex.to_json_dict())
+    else:
+        render(ex)
+
+
+# --------------------------------------------------------------------------------------------------
+# The report
+# --------------------------------------------------------------------------------------------------
+
+_RPM = 60.0 / (2.0 * math.pi)
+
+# field -> (display unit, SI -> display factor, offset)
+_DISPLAY = {
+    "nominal_voltage": ("V", 1.0, 0.0),
+    "no_load_speed": ("rpm", _RPM, 0.0),
+    "stall_torque": ("mN·m", 1e3, 0.0),
+    "rotor_inertia": ("g·cm²", 1e7, 0.0),
+    "terminal_resistance": ("Ω", 1.0, 0.0),
+    "torque_constant": ("mN·m/A", 1e3, 0.0),
+    "stall_current": ("A", 1.0, 0.0),
+    "max_speed": ("rpm", _RPM, 0.0),
+    "thermal_resistance_winding_housing": ("K/W", 1.0, 0.0),
+    "thermal_resistance_housing_ambient": ("K/W", 1.0, 0.0),
+    "max_winding_temperature": ("°C", 1.0, -273.15),
+    "mass": ("g", 1e3, 0.0),
+    "price": ("", 1.0, 0.0),
+}
+
+
+def _g(x: Any) -> str:
+    from motorsel.cli.rank import _g as g
+
+    return g(x)
+
+
+def render(ex: Explanation) -> None:
+    """Print the report (rich)."""
+    from rich.console import Console
+    from rich.markup import escape as e
+    from rich.table import Table
+
+    out = console()
+    if not out.is_terminal:
+        out = Console(highlight=False, width=max(out.width, 140))
+    c, d, m = ex.candidate, ex.derived, ex.move
+    mo = ex.motor
+    out.print(f"[bold]{e(mo['vendor'])} {e(mo['part_number'])}[/] {e(mo['name'])}", soft_wrap=True)
+    out.print(
+        f"[bold]Move[/] ({e(ex.request.source)}): I_l = {m.load_inertia:.4g} kg·m², N_ls = {m.distance:.4g} rad "
+        f"({math.degrees(m.distance):.4g}°) in T_s = {m.move_time * 1e3:.4g} ms; objective {m.objective}.",
+        soft_wrap=True,
+    )
+    if mo["flagged"]:
+        out.print("[yellow]This motor is flagged by a catalogue consistency check.[/]")
+
+    t = Table(title="Datasheet values used", title_justify="left", pad_edge=False)
+    for col in ("field", "value", "SI", "original", "used for"):
+        t.add_column(col, justify="right" if col in ("value", "SI") else "left")
+    for f in mo["fields"]:
+        unit, k, off = _DISPLAY[f["field"]]
+        val = f["value"]
+        shown = "–" if not math.isfinite(val) else f"{_g(val * k + off)} {unit}".strip()
+        si = "–" if not math.isfinite(val) else f"{val:.4g} {f['unit']}".strip()
+        orig = e(f["original"] or "") + (" [dim](derived)[/]" if f["derived"] else "")
+        t.add_row(f["field"], shown, si, orig, f["used_for"])
+    out.print(t)
+
+    gh = mo.get("gearhead")
+    if c["coupling"] == "gearhead" and gh:
+        how = (f"gearhead {e(gh['vendor'])} {e(gh['part_number'])} ({e(gh['kind'])}), G = {_g(gh['ratio'])}:1, "
+               f"input inertia {_g(gh['inertia'] * 1e7)} g·cm²")  # fmt: skip
+    elif c["coupling"] == "gear":
+        how = f"ideal gear G = {_g(c['gear_ratio'])}:1"
+    else:
+        how = "direct, G = 1"
+    if c["rho"] > 0:
+        how += f"; series resistance {_g(c['series_resistance'])} Ω (rho = {_g(c['rho'])})"
+    opt = ", ".join(f"{k} {v:.4g} (G {_g(d['gear_ratio_opt'][k])})" for k, v in d["eta_opt"].items())
+    out.print(
+        f"\n[bold]Derived[/]: T_m = {_g(d['T_m'] * 1e3)} ms, P_m = {_g(d['P_m'])} W, tau_s = {_g(d['tau_s'])}"
+        f" (tau_s* = {_g(d['tau_s_star'])}), P_l = {_g(d['P_l'])} W, Gamma* = {_g(d['gamma'])}.\n"
+        f"[bold]Coupling[/]: {how}; eta = {c['eta']:.4g}, fit = {c['fit']:.4g} (vs {d['fit_objective']} "
+        f"optimum).\n  eta_opt per objective: {opt}; inertia-match ratio sqrt(I_l/I_m) = "
+        f"{_g(d['inertia_match_ratio'])}.",
+        soft_wrap=True,
+    )
+    ph = ex.phases
+    out.print(
+        f"[bold]Move[/]: accelerate 0 → {_g(ph['reversal_time'] * 1e3)} ms (alpha_r = {ph['reversal_alpha']:.4f}, "
+        f"{_g(math.degrees(ph['acceleration']['distance']))}°), decelerate to {_g(m.move_time * 1e3)} ms "
+        f"({_g(math.degrees(ph['deceleration']['distance']))}°); at reversal motor speed "
+        f"{_g(ph['reversal_motor_speed'] * _RPM)} rpm, load speed {_g(ph['reversal_load_speed'] * _RPM)} rpm.",
+        soft_wrap=True,
+    )
+    out.print(
+        f"[bold]Drive[/]: supply {_g(c['voltage'])} V (k = {c['voltage_fraction']:.4g} of nominal), stall current "
+        f"{_g(c['stall_current'])} A, peak current {_g(c['peak_current'])} A, peak speed "
+        f"{_g(c['peak_speed'] * _RPM)} rpm, peak torque at the load {_g(c['peak_torque'] * 1e3)} mN·m.\n"
+        f"[bold]Power[/]: input at stall {_g(c['input_power_stall'])} W, just after reversal "
+        f"{_g(c['input_power_peak'])} W, average {_g(c['input_power_avg'])} W; motor dissipation "
+        f"{_g(c['motor_dissipation_avg'])} W"
+        + (" averaged over the cycle" if m.dwell is not None else " over the move")
+        + f"; minimum move time at the voltage limit {_g(c['min_move_time'] * 1e3)} ms.",
+        soft_wrap=True,
+    )
+
+    lt = Table(title="Limits", title_justify="left", pad_edge=False)
+    for col in ("check", "value", "limit", "margin", "status"):
+        lt.add_column(col, justify="left" if col in ("check", "status") else "right")
+    fmt = {"supply voltage": ("V", 1.0), "peak current": ("A", 1.0), "peak motor speed": ("rpm", _RPM),
+           "gearhead peak torque": ("N·m", 1.0), "average motor dissipation": ("W", 1.0)}  # fmt: skip
+    colour = {"ok": "green", "exceeded": "red", "unchecked": "yellow", "none": "dim"}
+    for row in ex.limits:
+        unit, k = fmt[row["check"]]
+        status = {"none": "no limit given", "unchecked": "unchecked (no data)"}.get(row["status"], row["status"])
+        margin = "–" if row["margin"] is None else f"{100 * row['margin']:.0f}%"
+        lt.add_row(row["check"], f"{_g(row['value'] * k)} {unit}", f"{_g(row['limit'] * k)} {unit}", margin,
+                   f"[{colour[row['status']]}]{status}[/]")  # fmt: skip
+    out.print(lt)
+    verdict = "[green]feasible[/]" if c["feasible"] else "[red]not feasible[/]: " + e("; ".join(c["reasons"]))
+    out.print(f"Verdict: {verdict}", soft_wrap=True)
+
+    gm = ex.general
+    gt = Table(title=f"Other moves with this setup (Eqs. 51-52; at {_g(gm['operating_voltage'])} V and at the "
+               f"{_g(gm['voltage_limit'])} V limit)", title_justify="left", pad_edge=False)  # fmt: skip
+    for col in ("distance", "time at U", "time at U_max", "time", "distance at U", "distance at U_max"):
+        gt.add_column(col, justify="right")
+    for i in range(len(gm["factors"])):
+        gt.add_row(
+            f"{_g(math.degrees(gm['distance'][i]))}°",
+            f"{_g(gm['time_at_operating_voltage'][i] * 1e3)} ms",
+            f"{_g(gm['time_at_voltage_limit'][i] * 1e3)} ms",
+            f"{_g(gm['time'][i] * 1e3)} ms",
+            f"{_g(math.degrees(gm['distance_at_operating_voltage'][i]))}°",
+            f"{_g(math.degrees(gm['distance_at_voltage_limit'][i]))}°",
+        )
+    out.print(gt)
+
+    dd = ex.direct
+    tm = dd["this_motor"]
+    ims = ", ".join(f"{k} {_g(v['optimum_inertia'] * 1e7)} g·cm² (eta_op {v['eta_opt']:.3g})"
+                    for k, v in tm["optimum"].items())  # fmt: skip
+    out.print(
+        f"\n[bold]Direct drive[/]: this motor's rotor {_g(tm['rotor_inertia'] * 1e7)} g·cm² (eta {tm['eta']:.3g}, "
+        f"fit {tm['fit']:.3g}, {'feasible' if tm['feasible'] else 'not feasible'}); optimum motor inertia "
+        f"I_m = I_l eta_op/(1 - eta_op) at its tau_s*: {ims}.",
+        soft_wrap=True,
+    )
+    if dd["closest"]:
+        ct = Table(title=f"Catalogue motors closest to their direct-drive optimum ({dd['objective']})",
+                   title_justify="left", pad_edge=False)  # fmt: skip
+        for col in ("motor", "I_m g·cm²", "I_m,op g·cm²", "ratio", "fit", "supply V", "direct drive"):
+            ct.add_column(col, justify="left" if col in ("motor", "direct drive") else "right")
+        for r in dd["closest"]:
+            ct.add_row(
+                f"{e(r['vendor'])} {e(r['part_number'])}",
+                _g(r["rotor_inertia"] * 1e7),
+                _g(r["optimum_inertia"] * 1e7),
+                _g(r["inertia_ratio_to_optimum"]),
+                f"{r['fit']:.3g}",
+                _g(r["voltage"]),
+                "[green]feasible[/]" if r["feasible"] else "[red]" + e("; ".join(r["reasons"])) + "[/]",
+            )
+        out.print(ct)
+    out.print("\n[bold]Assumptions[/] (Meier & Raider 1976):")
+    for a in ex.assumptions:
+        out.print(f"  • {e(a)}", soft_wrap=True)
+    for n in ex.notes:
+        out.print(f"[yellow]{e(n)}[/]", soft_wrap=True)

@@ -109,23 +109,31 @@ def figure_speed_torque(ex: Explanation) -> Figure:
     tq, sp = st["path_torque"] * mq, st["path_speed"] * RPM
     ax.plot([tq[0]], [sp[0]], "o", color="tab:green", ms=6, label="start")
     ax.plot([tq[-1]], [sp[-1]], "s", color="tab:red", ms=6, label="end (at rest)")
-    if math.isfinite(st["max_speed"]):
-        ax.axhline(st["max_speed"] * RPM, color="tab:purple", ls=":", lw=1.2, label="motor max speed")
-    if st["current_limit_torque"] is not None:
-        for s in (1, -1):
-            ax.axvline(s * st["current_limit_torque"] * mq, color="tab:red", ls=":", lw=1.2,
-                       label="drive current limit (k_t I_max)" if s > 0 else None)  # fmt: skip
-    ax.axvline(0.0, color="0.5", lw=0.6)
-    top = max(float(np.max(st["limit_line_speed"])), float(np.max(sp))) * RPM
-    if math.isfinite(st["max_speed"]) and st["max_speed"] * RPM < 1.6 * top:
-        top = max(top, st["max_speed"] * RPM)
-    ax.set_ylim(0.0, top * 1.08)
-    span = max(float(np.max(np.abs(tq))), float(np.max(np.abs(st["limit_line_torque"] * mq))))
+    # the window: the operating path and the applied-voltage lines; a limit is drawn when it lies within
+    # twice that window and named "off scale" in the legend otherwise
     left = min(float(np.min(tq)), float(np.min(st["line_torque_reverse"] * mq)))
-    if st["current_limit_torque"] is not None and st["current_limit_torque"] * mq < 1.5 * abs(left):
-        left = min(left, -st["current_limit_torque"] * mq)
-        span = max(span, st["current_limit_torque"] * mq)
-    ax.set_xlim(left * 1.1, span * 1.1)
+    right = max(float(np.max(tq)), float(np.max(st["line_torque_forward"] * mq)))
+    top = max(float(np.max(st["line_speed"])), float(np.max(st["path_speed"]))) * RPM
+    ms = st["max_speed"] * RPM
+    if math.isfinite(ms):
+        near = ms <= 2.0 * top
+        if near:
+            top = max(top, ms)
+        ax.axhline(ms, color="tab:purple", ls=":", lw=1.2,
+                   label=f"motor max speed {ms:.4g} rpm" + ("" if near else " (off scale)"))  # fmt: skip
+    if st["current_limit_torque"] is not None:
+        c = st["current_limit_torque"] * mq
+        near = c <= 2.0 * max(abs(left), right)
+        if near:
+            left, right = min(left, -c), max(right, c)
+        for s in (1, -1):
+            ax.axvline(s * c, color="tab:red", ls=":", lw=1.2,
+                       label=(f"drive current limit ±{c:.4g} mN·m (k_t I_max)" + ("" if near else " (off scale)"))
+                       if s > 0 else None)  # fmt: skip
+    ax.axvline(0.0, color="0.5", lw=0.6)
+    pad = 0.08 * (right - left)
+    ax.set_xlim(left - pad, right + pad)
+    ax.set_ylim(0.0, top * 1.12)
     ax.set_xlabel("motor torque [mN·m]")
     ax.set_ylabel("motor speed [rpm]")
     ax.grid(True, alpha=0.35)
@@ -193,7 +201,8 @@ def figure_series_sweep(ex: Explanation) -> Figure:
         ax.axvline(ss["candidate_rho"], color="tab:green", ls=":", lw=1.2, label=f"this candidate ρ = {ss['candidate_rho']:.3g}")
         ax.grid(True, alpha=0.35)
         ax.legend(fontsize=8, framealpha=0.9)
-        ax.set_ylim(bottom=0.0)
+    ax1.set_yscale("log")  # the motor's P_m is often far above what the move needs
+    ax2.set_ylim(bottom=0.0)
     ax2.set_xlim(0.0, float(rho[-1]))
     fig.suptitle(f"4  Series resistance: what the motor needs and dissipates\n{_title(ex)}", fontsize=10)
     return fig
