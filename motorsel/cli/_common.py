@@ -45,15 +45,18 @@ def cli_errors(func: F) -> F:
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
+        from rich.markup import escape
+
         from motorsel.errors import MotorselError
 
         try:
             return func(*args, **kwargs)
         except MotorselError as exc:
-            err_console().print(f"[bold red]error:[/] {exc}", markup=True, soft_wrap=True)
+            # escape: messages quote move-file tables such as "[load]", which rich would read as markup
+            err_console().print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
             raise typer.Exit(exc.exit_code) from None
         except FileNotFoundError as exc:
-            err_console().print(f"[bold red]error:[/] file not found: {exc.filename}", soft_wrap=True)
+            err_console().print(f"[bold red]error:[/] file not found: {escape(str(exc.filename))}", soft_wrap=True)
             raise typer.Exit(2) from None
 
     return wrapper  # type: ignore[return-value]
