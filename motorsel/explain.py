@@ -263,7 +263,7 @@ def explain(
     """
     coupling = coupling or Coupling()
     request = as_request(move)
-    for name, value, where in (("distance", distance, "--distance"), ("move_time", move_time, "--time")):
+    for value, where in ((distance, "--distance"), (move_time, "--time")):
         if value is not None and not (math.isfinite(value) and value > 0):
             raise InputError(f"{where} {value!r}: expected a positive finite value")
     request = override(request, distance=distance, move_time=move_time)

@@ -159,9 +159,10 @@ def figure_ratio_sweep(ex: Explanation) -> Figure:
         if (~ok).any():
             p = ax.plot(r[~ok], tm[~ok], "x", color="tab:red", ms=5, label="catalogue gearhead, rejected")[0]
             p.set_gid("gearheads_rejected")
-    ax.axhline(rs["move_time"] * 1e3, color="0.3", ls="--", lw=1.0, label=f"required T_s = {rs['move_time'] * 1e3:.4g} ms")
-    ax.axvline(rs["optimum_ratio"], color="tab:blue", ls=":", lw=1.2,
-               label=f"fastest ideal ratio {rs['optimum_ratio']:.3g}:1 ({rs['optimum_time'] * 1e3:.3g} ms)")  # fmt: skip
+    t_s = rs["move_time"] * 1e3
+    ax.axhline(t_s, color="0.3", ls="--", lw=1.0, label=f"required T_s = {t_s:.4g} ms")
+    fastest = f"fastest ideal ratio {rs['optimum_ratio']:.3g}:1 ({rs['optimum_time'] * 1e3:.3g} ms)"
+    ax.axvline(rs["optimum_ratio"], color="tab:blue", ls=":", lw=1.2, label=fastest)
     ax.axvline(rs["inertia_match_ratio"], color="tab:purple", ls="-.", lw=1.0,
                label=f"inertia match √(I_l/I_m) = {rs['inertia_match_ratio']:.3g}")  # fmt: skip
     ax.plot([rs["candidate_ratio"]], [rs["candidate_time"] * 1e3], "*", color="tab:orange", ms=14, mec="k",
@@ -198,7 +199,8 @@ def figure_series_sweep(ex: Explanation) -> Figure:
     ax2.set_ylabel("power [W]")
     ax2.set_xlabel("series resistance ratio ρ = R_e / R_m")
     for ax in (ax1, ax2):
-        ax.axvline(ss["candidate_rho"], color="tab:green", ls=":", lw=1.2, label=f"this candidate ρ = {ss['candidate_rho']:.3g}")
+        here = f"this candidate ρ = {ss['candidate_rho']:.3g}"
+        ax.axvline(ss["candidate_rho"], color="tab:green", ls=":", lw=1.2, label=here)
         ax.grid(True, alpha=0.35)
         ax.legend(fontsize=8, framealpha=0.9)
     ax1.set_yscale("log")  # the motor's P_m is often far above what the move needs
@@ -255,7 +257,9 @@ def check_out_dir(out: str | os.PathLike[str]) -> Path:
     return p
 
 
-def plot_explanation(ex: Explanation, out: str | os.PathLike[str], formats: tuple[str, ...] = ("png", "svg")) -> list[Path]:
+def plot_explanation(
+    ex: Explanation, out: str | os.PathLike[str], formats: tuple[str, ...] = ("png", "svg")
+) -> list[Path]:
     """Write the five pictures to directory ``out`` as ``explain_<n>_<name>.<fmt>``.
 
     Returns
