@@ -1,0 +1,286 @@
+"""motorsel.explain: the explained candidate against the engine, the theory, an ODE integration of the motor,
+and the sweeps' optima; the pictures and their data; exact error texts."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import minimize_scalar
+
+from motorsel.errors import CatalogError, InputError
+from motorsel.explain import Coupling, explain, min_time_at_ratio
+from motorsel.move import parse_move_text
+from motorsel.selection import rank
+from tests.selection_helpers import MOVE_TOML, small_catalog
+
+COUPLINGS = {
+    "gear": Coupling(),
+    "gearhead": Coupling("gearhead", gearhead_vendor="maxon", gearhead_part_number="203115"),
+    "direct": Coupling("direct"),
+    "ratio": Coupling("gear", ratio=4.0),
+}
+
+
+@pytest.fixture(scope="module")
+def catalog():
+    return small_catalog()
+
+
+@pytest.fixture(scope="module")
+def request_():
+    return parse_move_text(MOVE_TOML, source="move.toml")
+
+
+@pytest.fixture(scope="module")
+def explained(catalog, request_):
+    return {k: explain(request_, "maxon", "148867", catalog, coupling=c) for k, c in COUPLINGS.items()}
+
+
+def _rel(a, b):
+    return abs(a - b) / max(abs(b), 1e-300)
+
+
+# ---- the engine's evaluation, not a second one ----------------------------------------------------------
+
+
+def test_free_gear_candidate_is_ranks_candidate(catalog, request_, explained) -> None:
+    rr = rank(request_, catalog, include_infeasible=True, top=0, kinds=("gear",))
+    i = next(j for j in range(len(rr.engine)) if rr.catalog.motors.part_number[rr.engine.motor_index[j]] == "148867")
+    theirs = rr.candidate(i)
+    mine = explained["gear"].candidate
+    for key in ("gear_ratio", "eta", "eta_opt", "fit", "voltage", "peak_current", "min_move_time", "margin"):
+        assert mine[key] == theirs[key], key
+    assert mine["reasons"] == rr.reason_texts(i)
+
+
+def test_gearhead_candidate_is_ranks_candidate(catalog, request_, explained) -> None:
+    rr = rank(request_, catalog, include_infeasible=True, top=0, kinds=("gearhead",))
+    i = next(j for j in range(len(rr.engine)) if rr.catalog.pairs.part_number[rr.engine.pair_index[j]] == "203115")
+    for key in ("gear_ratio", "eta", "voltage", "peak_torque", "min_move_time"):
+        assert explained["gearhead"].candidate[key] == rr.candidate(i)[key], key
+    assert explained["gearhead"].candidate["gear_ratio"] == 12.25
+    assert explained["direct"].candidate["gear_ratio"] == 1.0
+    assert explained["ratio"].candidate["gear_ratio"] == pytest.approx(4.0, rel=1e-14)
+
+
+# ---- curves against the theory and the ODE ---------------------------------------------------------------
+
+
+@pytest.mark.parametrize("kind", list(COUPLINGS))
+def test_move_curves_end_at_target_at_rest(explained, request_, kind) -> None:
+    ex = explained[kind]
+    mv = ex.curves["move"]
+    c = ex.candidate
+    assert mv["position"][0] == 0.0 and _rel(mv["position"][-1], request_.spec.distance) < 1e-12
+    assert abs(mv["load_speed"][-1]) < 1e-9 * np.max(mv["load_speed"])
+    assert _rel(np.max(mv["motor_speed"]), c["peak_speed"]) < 1e-12
+    assert _rel(np.max(np.abs(mv["current"])), c["peak_current"]) < 1e-12
+    # the sampled supply power, integrated by the trapezoid rule, is the engine's average input power
+    avg = np.trapezoid(mv["supply_power"], mv["time"]) / request_.spec.move_time
+    assert _rel(avg, c["input_power_avg"]) < 1e-4
+    # the position is the integral of the speed
+    pos = np.concatenate([[0.0], np.cumsum(0.5 * (mv["load_speed"][1:] + mv["load_speed"][:-1]) * np.diff(mv["time"]))])
+    assert np.max(np.abs(pos - mv["position"])) < 1e-4 * request_.spec.distance
+
+
+@pytest.mark.parametrize("kind", list(COUPLINGS))
+def test_move_curves_match_ode_integration(explained, catalog, request_, kind) -> None:
+    """Integrate J dw/dt = k_t (u - k_e w) / (R_m (1 + rho)) with u = +U then -U; w is the motor speed."""
+    ex = explained[kind]
+    c = ex.candidate
+    m = catalog.motors
+    j = 1  # the RE 40 148867
+    vn, n0, q0, rm = m.nominal_voltage[j], m.no_load_speed[j], m.stall_torque[j], m.terminal_resistance[j]
+    ke, kt = vn / n0, q0 * rm / vn
+    i_m = m.rotor_inertia[j] + (catalog.pairs.inertia[1] if kind == "gearhead" else 0.0)
+    g = c["gear_ratio"]
+    inertia = i_m + request_.spec.load_inertia / g**2  # reflected to the motor shaft
+    r_tot = rm * (1.0 + c["rho"])
+    u0 = c["voltage"]
+    t_r = ex.phases["reversal_time"]
+    ts = request_.spec.move_time
+
+    def rhs(_t, y, u):
+        w = y[1]
+        return [w, kt * (u - ke * w) / r_tot / inertia]
+
+    mv = ex.curves["move"]
+    t = mv["time"]
+    acc = solve_ivp(rhs, (0.0, t_r), [0.0, 0.0], args=(u0,), rtol=1e-12, atol=1e-14, dense_output=True)
+    dec = solve_ivp(rhs, (t_r, ts), acc.y[:, -1], args=(-u0,), rtol=1e-12, atol=1e-14, dense_output=True)
+    # ends at the target distance, at rest
+    assert _rel(dec.y[0, -1] / g, request_.spec.distance) < 1e-6
+    assert abs(dec.y[1, -1]) < 1e-6 * c["peak_speed"]
+    first = ~mv["decelerating"]
+    w_ode = np.where(first, acc.sol(np.minimum(t, t_r))[1], dec.sol(np.maximum(t, t_r))[1])
+    th_ode = np.where(first, acc.sol(np.minimum(t, t_r))[0], dec.sol(np.maximum(t, t_r))[0])
+    i_ode = np.where(first, (u0 - ke * w_ode) / r_tot, (-u0 - ke * w_ode) / r_tot)
+    assert np.max(np.abs(w_ode - mv["motor_speed"])) < 1e-6 * c["peak_speed"]
+    assert np.max(np.abs(th_ode / g - mv["position"])) < 1e-6 * request_.spec.distance
+    assert np.max(np.abs(i_ode - mv["current"])) < 1e-6 * c["peak_current"]
+
+
+# ---- sweeps ----------------------------------------------------------------------------------------------
+
+
+def test_ratio_sweep_minimum_at_computed_optimum(explained, request_, catalog) -> None:
+    ex = explained["gear"]
+    rs = ex.curves["ratio_sweep"]
+    m = catalog.motors
+    # the sampled curve's smallest point is next to the computed optimum (grid spacing)
+    k = int(np.argmin(rs["min_move_time"]))
+    step = math.log(rs["ratio"][1] / rs["ratio"][0])
+    assert abs(math.log(rs["ratio"][k] / rs["optimum_ratio"])) <= step
+    # a direct minimisation of Eq. 52 over the ratio finds the same ratio
+    t_ms = ex.candidate["T_m"] * (1.0 + ex.candidate["rho"])
+    n_star = request_.spec.voltage_max / m.nominal_voltage[1] * m.no_load_speed[1]
+    res = minimize_scalar(
+        lambda lg: float(min_time_at_ratio(request_.spec, np.array([math.exp(lg)]), m.rotor_inertia[1], t_ms, n_star)[0]),
+        bracket=(math.log(0.5), math.log(2.0), math.log(20.0)),
+        options={"xtol": 1e-10},
+    )
+    assert abs(res.x - math.log(rs["optimum_ratio"])) < 1e-4
+    assert _rel(rs["optimum_time"], res.fun) < 1e-9
+    # the curve at the candidate's own (free-gear) ratio is the engine's minimum move time
+    own = min_time_at_ratio(request_.spec, np.array([ex.candidate["gear_ratio"]]), m.rotor_inertia[1], t_ms, n_star)
+    assert _rel(float(own[0]), ex.candidate["min_move_time"]) < 1e-12
+
+
+def test_ratio_sweep_gearhead_points_are_engine_values(explained, catalog, request_) -> None:
+    pts = explained["gear"].curves["ratio_sweep"]["gearheads"]
+    assert pts["part_number"] == ["203113", "203115", "203120", "203130"]
+    rr = rank(request_, catalog, include_infeasible=True, top=0, kinds=("gearhead",))
+    assert np.array_equal(pts["min_move_time"], rr.engine.min_move_time)
+    assert explained["gearhead"].candidate["min_move_time"] == pts["min_move_time"][1]
+
+
+def test_series_sweep_is_engine_and_never_raises_required_power(explained) -> None:
+    ss = explained["gear"].curves["series_sweep"]
+    assert ss["rho"][0] == 0.0
+    assert ss["required_rated_power"][0] == explained["gear"].candidate["required_rated_power"]
+    assert np.all(np.diff(ss["required_rated_power"]) <= 1e-12 * ss["required_rated_power"][0])
+
+
+def test_general_moves_pass_through_the_design_move(explained, request_) -> None:
+    for ex in explained.values():
+        gm = ex.general
+        one = list(gm["factors"]).index(1.0)
+        assert _rel(gm["time_at_operating_voltage"][one], request_.spec.move_time) < 1e-9
+        assert _rel(gm["distance_at_operating_voltage"][one], request_.spec.distance) < 1e-9
+        assert _rel(gm["time_at_voltage_limit"][one], ex.candidate["min_move_time"]) < 1e-9
+        assert np.all(np.diff(gm["time_at_voltage_limit"]) > 0)
+
+
+def test_direct_drive_optimum_inertia_gives_optimum_eta(explained, request_) -> None:
+    from motorsel.core import optimum, theory
+
+    dd = explained["gear"].direct
+    tau = dd["this_motor"]["tau_s_star"]
+    for obj, v in dd["this_motor"]["optimum"].items():
+        # with I_m = I_m_op and G = 1 the inertia ratio is the optimum one
+        assert _rel(float(theory.eta_from_gear(1.0, v["optimum_inertia"], request_.spec.load_inertia)),
+                    float(optimum.optimal_eta(tau, obj))) < 1e-12  # fmt: skip
+    gaps = [abs(math.log(r["inertia_ratio_to_optimum"])) for r in dd["closest"]]
+    assert gaps == sorted(gaps)
+
+
+# ---- pictures ---------------------------------------------------------------------------------------------
+
+
+def test_every_picture_written_and_valid(explained, tmp_path: Path) -> None:
+    from motorsel.plots.explain_figs import plot_explanation
+
+    files = plot_explanation(explained["gearhead"], tmp_path / "figs")
+    assert [f.name for f in files] == [
+        f"explain_{n}_{s}.{x}"
+        for n, s in enumerate(("move", "speed_torque", "ratio_sweep", "series_sweep", "fig3"), 1)
+        for x in ("png", "svg")
+    ]
+    for f in files:
+        data = f.read_bytes()
+        assert len(data) > 10_000
+        if f.suffix == ".png":
+            assert data[:8] == b"\x89PNG\r\n\x1a\n"
+        else:
+            assert ET.fromstring(data).tag.endswith("svg")
+
+
+def test_figure_lines_are_the_json_curves(explained) -> None:
+    from motorsel.plots.explain_figs import FIGURES
+
+    ex = explained["gear"]
+    curves = json.loads(json.dumps(ex.to_json_dict()))["curves"]
+    rpm = 60.0 / (2.0 * math.pi)
+    expect = {
+        "move": {"motor_speed": ("time", 1e3, "motor_speed", rpm), "current": ("time", 1e3, "current", 1.0),
+                 "supply_power": ("time", 1e3, "supply_power", 1.0),
+                 "position": ("time", 1e3, "position", 180.0 / math.pi)},
+        "speed_torque": {"path": ("path_torque", 1e3, "path_speed", rpm)},
+        "ratio_sweep": {"ideal_gear": ("ratio", 1.0, "min_move_time", 1e3)},
+        "series_sweep": {"required_rated_power": ("rho", 1.0, "required_rated_power", 1.0),
+                         "motor_dissipation_avg": ("rho", 1.0, "motor_dissipation_avg", 1.0)},
+    }  # fmt: skip
+    for name, lines in expect.items():
+        fig = FIGURES[name](ex)
+        drawn = {ln.get_gid(): ln for ax in fig.axes for ln in ax.get_lines() if ln.get_gid()}
+        for gid, (xk, xs, yk, ys) in lines.items():
+            np.testing.assert_allclose(drawn[gid].get_xdata(), np.asarray(curves[name][xk]) * xs, rtol=1e-15)
+            np.testing.assert_allclose(drawn[gid].get_ydata(), np.asarray(curves[name][yk]) * ys, rtol=1e-15)
+    fig = FIGURES["fig3"](ex)
+    drawn = {ln.get_gid(): ln for ln in fig.axes[0].get_lines() if ln.get_gid()}
+    for obj in ("rated", "peak", "average"):
+        np.testing.assert_array_equal(drawn[f"eta_opt_{obj}"].get_ydata(), curves["fig3"]["eta_opt"][obj])
+
+
+# ---- errors -----------------------------------------------------------------------------------------------
+
+
+def test_unknown_motor(catalog, request_) -> None:
+    with pytest.raises(CatalogError) as exc:
+        explain(request_, "maxon", "148868", catalog)
+    assert str(exc.value) == "no maxon motor with part number '148868' in the catalogue; did you mean 148867?"
+    with pytest.raises(CatalogError) as exc:
+        explain(request_, "acme", "1", catalog)
+    assert str(exc.value) == (
+        "no motor of vendor 'acme' in the catalogue; vendors: =HYPERLINK(\"x\"), maxon"
+    )
+
+
+def test_gearhead_not_compatible(catalog, request_) -> None:
+    with pytest.raises(CatalogError) as exc:
+        explain(request_, "maxon", "110045", catalog, coupling=COUPLINGS["gearhead"])
+    assert str(exc.value) == (
+        "gearhead maxon 203115 is not compatible with motor maxon 110045: the catalogue lists no compatible "
+        "gearhead for this motor (use --ratio G for an ideal gear, or --direct)"
+    )
+    with pytest.raises(CatalogError) as exc:
+        explain(request_, "maxon", "148867", catalog, coupling=Coupling("gearhead", None, "maxon", "203116"))
+    assert str(exc.value).startswith(
+        "gearhead maxon 203116 is not compatible with motor maxon 148867 (4 compatible gearheads in the "
+        "catalogue; closest compatible: 203115, 203113"
+    )
+
+
+def test_bad_ratio_and_overrides(catalog, request_) -> None:
+    with pytest.raises(InputError) as exc:
+        explain(request_, "maxon", "148867", catalog, coupling=Coupling("gear", ratio=0.0))
+    assert str(exc.value) == "--ratio 0.0: expected a gear ratio > 0 (motor turns per load turn)"
+    with pytest.raises(InputError) as exc:
+        explain(request_, "maxon", "148867", catalog, move_time=-1.0)
+    assert str(exc.value) == "--time -1.0: expected a positive finite value"
+
+
+def test_distance_and_time_overrides(catalog, request_) -> None:
+    ex = explain(request_, "maxon", "148867", catalog, distance=math.pi, move_time=0.1)
+    assert ex.move.distance == math.pi and ex.move.move_time == 0.1
+    assert _rel(ex.curves["move"]["position"][-1], math.pi) < 1e-12
+    same = rank(dataclasses.replace(request_.spec, distance=math.pi, move_time=0.1, kinds=("gear",)), catalog,
+                include_infeasible=True, top=0)  # fmt: skip
+    assert ex.candidate["eta"] == same.candidate(1)["eta"]
