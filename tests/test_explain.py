@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
+from selection_helpers import MOVE_TOML, small_catalog
 
 from motorsel.errors import CatalogError, InputError
 from motorsel.explain import Coupling, explain, min_time_at_ratio
 from motorsel.move import parse_move_text
 from motorsel.selection import rank
-from tests.selection_helpers import MOVE_TOML, small_catalog
 
 COUPLINGS = {
     "gear": Coupling(),
@@ -141,8 +141,15 @@ def test_ratio_sweep_minimum_at_computed_optimum(explained, request_, catalog) -
     # a direct minimisation of Eq. 52 over the ratio finds the same ratio
     t_ms = ex.candidate["T_m"] * (1.0 + ex.candidate["rho"])
     n_star = request_.spec.voltage_max / m.nominal_voltage[1] * m.no_load_speed[1]
+    i_m, i_l, n_ls = m.rotor_inertia[1], request_.spec.load_inertia, request_.spec.distance
+
+    def eq52(lg: float) -> float:  # written out here, independent of motorsel.core.theory
+        g = math.exp(lg)
+        eta = g * g * i_m / (i_l + g * g * i_m)
+        return 2.0 * t_ms / eta * math.acosh(math.exp(eta * n_ls * g / (2.0 * t_ms * n_star)))
+
     res = minimize_scalar(
-        lambda lg: float(min_time_at_ratio(request_.spec, np.array([math.exp(lg)]), m.rotor_inertia[1], t_ms, n_star)[0]),
+        eq52,
         bracket=(math.log(0.5), math.log(2.0), math.log(20.0)),
         options={"xtol": 1e-10},
     )
