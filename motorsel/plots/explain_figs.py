@@ -97,7 +97,7 @@ def figure_speed_torque(ex: Explanation) -> Figure:
     """Picture 2: the operating path on the motor's speed-torque plane, with its lines and the limits."""
     st = ex.curves["speed_torque"]
     mq = 1e3  # N m -> mN m
-    fig = _new_figure(7.5, 5.5)
+    fig = _new_figure(7.5, 6.3)
     ax = fig.subplots()
     _line(ax, st["line_torque_forward"] * mq, st["line_speed"] * RPM, "line_forward", color="0.35", lw=1.0,
           label=f"motor line at +{st['applied_voltage']:.3g} V / −{st['applied_voltage']:.3g} V")  # fmt: skip
@@ -137,7 +137,7 @@ def figure_speed_torque(ex: Explanation) -> Figure:
     ax.set_xlabel("motor torque [mN·m]")
     ax.set_ylabel("motor speed [rpm]")
     ax.grid(True, alpha=0.35)
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=8, framealpha=0.9)
     fig.suptitle(f"2  Operating path on the speed-torque plane\n{_title(ex)}", fontsize=10)
     return fig
 
