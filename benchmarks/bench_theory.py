@@ -13,9 +13,9 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from motorsel.core import optimum, theory  # noqa: E402
+from motorsel.core import optimum, theory
 
 
 def _time(fn, repeat: int) -> tuple[float, float]:

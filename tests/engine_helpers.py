@@ -57,6 +57,7 @@ def maxon(
     t_max_c: float,
     weight_g: float,
     price_chf: float,
+    nominal_a: float,
 ) -> dict[str, Any]:
     """One maxon row, in the CSV's units, as SI motor fields."""
     return {
@@ -77,25 +78,26 @@ def maxon(
         "max_winding_temperature": t_max_c + ZERO_C,
         "mass": weight_g * 1e-3,
         "price": price_chf,
+        "nominal_current": nominal_a,
     }
 
 
 # Columns: part, name, V, no-load rpm, stall mNm, stall A, ohm, mNm/A, g cm^2, max rpm, Rth ha, Rth wh,
-# max winding degC, weight g, etracker price CHF -- as printed in maxon_web_2019_ekrimsk.csv.
+# max winding degC, weight g, etracker price CHF, nominal current A -- as printed in maxon_web_2019_ekrimsk.csv.
 RE40_24V = maxon(
-    "148867", "RE 40 150 W 24 V", 24, 7580, 2420, 80.2, 0.299, 30.2, 142, 12000, 4.65, 1.93, 155, 480, 382.5
+    "148867", "RE 40 150 W 24 V", 24, 7580, 2420, 80.2, 0.299, 30.2, 142, 12000, 4.65, 1.93, 155, 480, 382.5, 6
 )
 RE40_48V = maxon(
-    "148877", "RE 40 150 W 48 V", 48, 7590, 2560, 42.4, 1.13, 60.3, 137, 12000, 4.65, 1.93, 155, 480, 382.5
+    "148877", "RE 40 150 W 48 V", 48, 7590, 2560, 42.4, 1.13, 60.3, 137, 12000, 4.65, 1.93, 155, 480, 382.5, 3.17
 )
 EC90_30V = maxon(
-    "597974", "EC 90 flat 600 W 30 V", 30, 2080, 14600, 107, 0.28, 136, 5100, 5000, 0.867, 0.848, 125, 980, 240.7
+    "597974", "EC 90 flat 600 W 30 V", 30, 2080, 14600, 107, 0.28, 136, 5100, 5000, 0.867, 0.848, 125, 980, 240.7, 10.5
 )
 EC90_24V = maxon(
-    "607942", "EC 90 flat 220 W 24 V", 24, 3170, 7910, 111, 0.216, 71.2, 2870, 5000, 1.37, 1.13, 125, 620, 193.7
+    "607942", "EC 90 flat 220 W 24 V", 24, 3170, 7910, 111, 0.216, 71.2, 2870, 5000, 1.37, 1.13, 125, 620, 193.7, 9.44
 )
 EC90_60V = maxon(
-    "580047", "EC 90 flat 160 W 60 V", 60, 2600, 6410, 29.6, 2.03, 217, 3170, 5000, 1.95, 3.62, 125, 630, 183.9
+    "580047", "EC 90 flat 160 W 60 V", 60, 2600, 6410, 29.6, 2.03, 217, 3170, 5000, 1.95, 3.62, 125, 630, 183.9, 2.1
 )
 MAXON_ROWS = (RE40_24V, RE40_48V, EC90_30V, EC90_24V, EC90_60V)
 

@@ -105,6 +105,21 @@ def test_export_xlsx(runner: CliRunner, small: None, move_file: Path, tmp_path: 
     assert wb["candidates"].max_row == 13
 
 
+@pytest.mark.parametrize("kind", ["power", "time"])
+def test_plot_writes_the_shortlist(runner: CliRunner, small: None, move_file: Path, tmp_path: Path, kind: str) -> None:
+    out = tmp_path / f"shortlist-{kind}.png"
+    res = _invoke(runner, "rank", str(move_file), "--plot", str(out), "--plot-kind", kind, "--top", "0")
+    assert res.exit_code == 0, res.output
+    assert f"wrote {out}" in res.output
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 5000
+
+
+def test_unchecked_limits_are_shown_in_the_table(runner: CliRunner, small: None, move_file: Path) -> None:
+    res = _invoke(runner, "rank", str(move_file), "--top", "0", "--include-infeasible")
+    assert res.exit_code == 0, res.output
+    assert "not" in res.output and "checked" in res.output
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
@@ -113,6 +128,8 @@ def test_export_xlsx(runner: CliRunner, small: None, move_file: Path, tmp_path: 
         (["--kinds", "gear,belt"], "--kinds: unknown coupling kind 'belt'"),
         (["--objective", "cheap"], "--objective = 'cheap': expected one of rated, peak, average, time, mass, price"),
         (["--export", "x.pdf"], "--export x.pdf: unknown file type .pdf; use a name ending in .xlsx, .csv, .json"),
+        (["--plot", "x.pdf"], "--plot 'x.pdf': unsupported file type '.pdf'; use a file name ending in .png or .svg"),
+        (["--plot", "x.png", "--plot-kind", "heat"], "--plot-kind 'heat': expected one of power, time"),
     ],
 )  # fmt: skip
 def test_bad_options(runner: CliRunner, small: None, move_file: Path, args: list[str], message: str) -> None:

@@ -19,6 +19,7 @@ from motorsel.core.engine import (
     BAD_DATA,
     CURRENT,
     FLAGGED,
+    GEARHEAD_INERTIA,
     GEARHEAD_TORQUE,
     OBJECTIVES,
     SPEED,
@@ -183,7 +184,7 @@ def test_blocks_and_subsets_do_not_change_results() -> None:
 def test_bad_catalogue_rows_are_rejected_without_nan() -> None:
     good = MAXON_ROWS[0]
     rows = [good, {**good, "stall_torque": math.nan}, {**good, "rotor_inertia": 0.0}, {**good, "nominal_voltage": -1}]
-    pairs = [{"motor_index": 0, "ratio": 5.0, "inertia": math.nan}, {"motor_index": 0, "ratio": 0.0, "inertia": 1e-7}]
+    pairs = [{"motor_index": 0, "ratio": 0.0, "inertia": 1e-7}, {"motor_index": 0, "ratio": 5.0, "inertia": -1e-7}]
     res = evaluate(MoveSpec(1e-4, 1.0, 0.05), make_catalog(rows, pairs))
     bad = (res.reasons & BAD_DATA) != 0
     assert bad.tolist() == [False, True, True, True, True, True, False, True, True, True]
@@ -206,7 +207,8 @@ def test_flagged_motors_are_left_out_unless_asked_for() -> None:
 
 
 def test_missing_limit_data_is_unchecked_not_failed() -> None:
-    row = {k: v for k, v in MAXON_ROWS[0].items() if k not in ("max_speed", "thermal_resistance_housing_ambient")}
+    missing = ("max_speed", "thermal_resistance_housing_ambient", "nominal_current")
+    row = {k: v for k, v in MAXON_ROWS[0].items() if k not in missing}
     cat = make_catalog([row], [{"motor_index": 0, "ratio": 5.0, "inertia": 1e-7}])
     res = evaluate(MoveSpec(1e-4, 100.0, 0.05, dwell=0.0), cat)  # a fast move: the speed would fail
     assert np.all(res.unchecked & SPEED)
@@ -289,3 +291,29 @@ def test_engine_is_pure() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_gearhead_without_inertia_is_evaluated_with_zero_gear_inertia_and_marked() -> None:
+    # The paper's assumption 2 (zero gear inertia) stands in for a datasheet that gives none; the bit says so.
+    pairs = [{"motor_index": 0, "ratio": 5.0, "inertia": math.nan}, {"motor_index": 0, "ratio": 5.0, "inertia": 0.0}]
+    move = MoveSpec(1e-4, 1.0, 0.05, kinds=("gearhead",))
+    res = evaluate(move, make_catalog([MAXON_ROWS[0]], pairs))
+    assert (res.reasons & BAD_DATA).tolist() == [0, 0]
+    assert [(u & GEARHEAD_INERTIA) != 0 for u in res.unchecked.tolist()] == [True, False]
+    for name in ("eta", "P_m", "voltage", "peak_current", "min_move_time"):
+        assert getattr(res, name)[0] == getattr(res, name)[1], name
+
+
+def test_thermal_limit_falls_back_to_the_nominal_current() -> None:
+    # Without thermal resistances (MGDB rows lack the max winding temperature) the allowed average
+    # dissipation is the datasheet's continuous rating, I_n^2 R_m: the check is then RMS current <= I_n.
+    row = {k: v for k, v in MAXON_ROWS[0].items() if k != "max_winding_temperature"}
+    cat = make_catalog([row])
+    i_n, r_m = row["nominal_current"], row["terminal_resistance"]
+    res = evaluate(MoveSpec(1e-4, 1.0, 0.05, kinds=("direct", "gear"), dwell=0.05), cat)
+    assert not np.any(res.unchecked & THERMAL)
+    np.testing.assert_allclose(res.dissipation_limit, i_n**2 * r_m, rtol=1e-15)
+    i_rms = np.sqrt(res.motor_dissipation_avg / r_m)
+    assert np.array_equal((res.reasons & THERMAL) != 0, i_rms > i_n * (1 + 1e-9))
+    hot = evaluate(MoveSpec(1e-4, 40.0, 0.05, kinds=("gear",), voltage_max=200.0, dwell=0.0), cat)
+    assert np.all(hot.reasons & THERMAL) and np.all(np.sqrt(hot.motor_dissipation_avg / r_m) > i_n)

@@ -41,19 +41,21 @@ def test_pick_and_place(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
     r = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog)
     c = r.candidates
     assert len(c) == 30
-    assert c[0]["coupling"] == "gear" and c[0]["vendor"] == "FAULHABER"
+    assert all(2.0 < x["P_m"] < 12.0 for x in c)  # 5-10 W class motors
+    assert all(10.0 <= x["gear_ratio"] <= 30.0 for x in c)
+    assert {"maxon", "FAULHABER"} <= {x["vendor"] for x in c}
     gearheads = [x for x in c if x["coupling"] == "gearhead"]
-    assert gearheads, "the first catalogue gearhead should be within the file's top 30"
-    assert gearheads[0]["fit"] > 1.0
+    assert len(gearheads) > 10 and any(x["fit"] > 1.1 for x in gearheads)
     full = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog, top=0).candidates
-    assert {"gear", "gearhead", "direct"} <= {x["coupling"] for x in full}
+    first_direct = next(x for x in full if x["coupling"] == "direct")
+    assert first_direct["rank"] > 30 and first_direct["vendor"] == "T-MOTOR"
     reasons = r.rejected_by_reason()
-    top3 = list(reasons)[:3]
-    assert "peak output torque above the gearhead's max intermittent torque" in top3
-    assert "peak current above the drive limit" in top3
-    # the dwell makes the thermal check run: some candidates are checked for it (not all unchecked)
+    top4 = list(reasons)[:4]
+    assert "peak output torque above the gearhead's max intermittent torque" in top4
+    assert "average dissipation above the motor's thermal limit" in top4
+    # the dwell makes the thermal check run: almost every candidate is checked for it
     assert r.move.dwell == pytest.approx(0.140)
-    assert r.unchecked_by_reason().get("average dissipation above the motor's thermal limit", 0) < r.evaluated
+    assert r.unchecked_by_reason().get("average dissipation above the motor's thermal limit", 0) < 0.01 * r.evaluated
 
 
 def test_disk_drive_seek(bundled_catalog: CatalogArrays) -> None:  # noqa: F811

@@ -12,11 +12,10 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from motorsel.cli._common import DbOption, JsonOption, cli_errors, console, err_console, print_json
-from motorsel.errors import MotorselError
+from motorsel.errors import InputError
 
 if TYPE_CHECKING:
     from motorsel.selection import RankResult
-
 
 
 @cli_errors
@@ -66,24 +65,24 @@ def rank_command(
         Path | None,
         typer.Option("--export", help="Also write the ranking to FILE (.xlsx, .csv or .json).", metavar="FILE"),
     ] = None,
+    plot_file: Annotated[
+        Path | None,
+        typer.Option("--plot", metavar="FILE", help="Also draw the shortlist to FILE (.png or .svg)."),
+    ] = None,
+    plot_kind: Annotated[
+        str,
+        typer.Option("--plot-kind", help="power: P_m against tau_s; time: minimum move time against average heat."),
+    ] = "power",
 ) -> None:
     """Rank every motor, motor + gearhead and direct-coupled motor of the catalogue for one move.
 
-MOVE is a TOML move file ([load] inertia, distance, time; optional [coupling], [drive], [duty], [filter],
-[rank]); see data/examples/.  Command-line options override the file.  Values with units are quoted
-text such as "48 V"; a bare number is SI.
+    MOVE is a TOML move file ([load] inertia, distance, time; optional [coupling], [drive], [duty], [filter],
+    [rank]); see data/examples/.  Command-line options override the file.  Values with units are quoted
+    text such as "48 V"; a bare number is SI.
 
-Example: motorsel rank data/examples/pick_and_place.toml --top 10 --voltage-max "24 V"
-"""
-    try:
-        _rank(**locals())
-    except MotorselError as exc:
-        # printed here, escaped, because the messages contain "[load]"-style table names that rich
-        # would take for markup (cli_errors prints them as markup)
-        from rich.markup import escape
-
-        err_console().print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
-        raise typer.Exit(exc.exit_code) from None
+    Example: motorsel rank data/examples/pick_and_place.toml --top 10 --voltage-max "24 V" --plot shortlist.png
+    """
+    _rank(**locals())
 
 
 def _rank(
@@ -101,6 +100,8 @@ def _rank(
     db: str | None,
     as_json: bool,
     export_file: Path | None,
+    plot_file: Path | None,
+    plot_kind: str,
 ) -> None:
     from motorsel import move as mv
     from motorsel.selection import load_catalog, rank
@@ -131,6 +132,13 @@ def _rank(
         from motorsel.export import check_target
 
         check_target(export_file)
+    if plot_file is not None:  # fail on a bad file name or kind before the work, not after
+        from motorsel.plots.paper_figs import output_format
+        from motorsel.plots.shortlist import KINDS
+
+        output_format(plot_file, "--plot")
+        if plot_kind not in KINDS:
+            raise InputError(f"--plot-kind {plot_kind!r}: expected one of {', '.join(KINDS)}")
 
     catalog = load_catalog(db, progress=True)
     result = rank(request, catalog, include_infeasible=include_infeasible)
@@ -140,6 +148,10 @@ def _rank(
 
         written = export(result, export_file)
         err_console().print(f"wrote {written}", soft_wrap=True)
+    if plot_file is not None:
+        from motorsel.plots.shortlist import plot_shortlist
+
+        err_console().print(f"wrote {plot_shortlist(result, plot_file, kind=plot_kind)}", soft_wrap=True)
     if as_json:
         print_json(result.to_json_dict())
     else:
@@ -195,7 +207,16 @@ _COLUMNS: tuple[tuple[str, str], ...] = (
     ("heat\nW", "right"),
     ("T min\nms", "right"),
     ("margin", "right"),
+    ("not\nchecked", "left"),
 )
+
+# Short labels for the ``unchecked`` bits shown in the table (the footer spells them out).
+_UNCHECKED_SHORT = {
+    "SPEED": "speed",
+    "GEARHEAD_TORQUE": "gear torque",
+    "THERMAL": "heat",
+    "GEARHEAD_INERTIA": "J gear=0",
+}
 
 
 def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> list[list[str]]:
@@ -203,6 +224,7 @@ def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> l
     from rich.markup import escape as e
 
     cols = result.columns(idx)
+    unchecked = result.engine.unchecked[idx]
     rows = []
     for i in range(len(idx)):
         c = {k: v[i] for k, v in cols.items()}
@@ -234,11 +256,18 @@ def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> l
             _g(c["motor_dissipation_avg"]),
             _g(1e3 * c["min_move_time"]),
             margin if c["feasible"] else f"[red]{margin}[/]",
+            f"[yellow]{', '.join(_unchecked_labels(int(unchecked[i])))}[/]",
         ]
         if with_reasons:
             row.append("[red]" + e("\n".join(c["reasons"])) + "[/]")
         rows.append(row)
     return rows
+
+
+def _unchecked_labels(bits: int) -> list[str]:
+    from motorsel.core import engine
+
+    return [label for name, label in _UNCHECKED_SHORT.items() if bits & getattr(engine, name)]
 
 
 def header_text(result: RankResult) -> str:

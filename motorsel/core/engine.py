@@ -115,6 +115,7 @@ SPEED = 1 << 4
 GEARHEAD_TORQUE = 1 << 5
 THERMAL = 1 << 6
 NO_SERIES_RESISTANCE = 1 << 7
+GEARHEAD_INERTIA = 1 << 8  # only ever an ``unchecked`` bit: the input inertia was not given, zero was used
 
 REASON_TEXT: dict[int, str] = {
     BAD_DATA: "non-physical catalogue data (stall torque, no-load speed, inertia, resistance, voltage or ratio)",
@@ -125,6 +126,7 @@ REASON_TEXT: dict[int, str] = {
     GEARHEAD_TORQUE: "peak output torque above the gearhead's max intermittent torque",
     THERMAL: "average dissipation above the motor's thermal limit",
     NO_SERIES_RESISTANCE: "no series resistance makes it feasible",
+    GEARHEAD_INERTIA: "gearhead input inertia (not given: taken as zero, the paper's assumption)",
 }
 """Generic label of each reason bit (also used for the ``unchecked`` bits)."""
 

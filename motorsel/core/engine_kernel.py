@@ -17,6 +17,7 @@ from motorsel.core.engine import (
     COUPLINGS,
     CURRENT,
     FLAGGED,
+    GEARHEAD_INERTIA,
     GEARHEAD_TORQUE,
     NO_SERIES_RESISTANCE,
     SPEED,
@@ -375,9 +376,13 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
     q0, n0, i_rotor = motor(m.stall_torque), motor(m.no_load_speed), motor(m.rotor_inertia)
     r_m, v_n = motor(m.terminal_resistance), motor(m.nominal_voltage)
     gh_inertia = pair(pr.inertia, 0.0)
+    # A gearhead whose input inertia the datasheet does not give (most FAULHABER rows) is evaluated with
+    # zero gear inertia -- the paper's assumption 2 -- and marked, instead of being thrown away.
+    gh_inertia_known = np.isfinite(gh_inertia)
+    gh_inertia = np.where(gh_inertia_known, gh_inertia, 0.0)
     gh_ratio = pair(pr.ratio, 1.0)
     valid = _positive(q0) & _positive(n0) & _positive(i_rotor) & _positive(r_m) & _positive(v_n)
-    valid &= np.isfinite(gh_inertia) & (gh_inertia >= 0.0) & _positive(gh_ratio)
+    valid &= (gh_inertia >= 0.0) & _positive(gh_ratio)
 
     all_valid = bool(np.all(valid))
 
@@ -392,12 +397,21 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
     unchecked = np.zeros(n, dtype=np.uint32)
     unchecked |= np.where(speed_known, np.uint32(0), np.uint32(SPEED))
     unchecked |= np.where(torque_known, np.uint32(0), np.uint32(GEARHEAD_TORQUE))
+    unchecked |= np.where(gh_inertia_known, np.uint32(0), np.uint32(GEARHEAD_INERTIA))
     if move.dwell is not None:
+        # Allowed average dissipation: from the thermal resistances and the max winding temperature where
+        # the datasheet gives them (this accounts for the move's ambient); otherwise from the nominal (max.
+        # continuous, "thermal limit") current, I_n^2 R_m -- the same check as RMS current <= I_n.
         t_max = motor(m.max_winding_temperature)
         r_th = motor(m.thermal_resistance_winding_housing) + motor(m.thermal_resistance_housing_ambient)
-        thermal_known = np.isfinite(t_max) & _positive(r_th)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            diss_limit = np.where(thermal_known, (t_max - move.ambient) / np.where(thermal_known, r_th, 1.0), np.inf)
+        by_rth = np.isfinite(t_max) & _positive(r_th)
+        i_nom = motor(m.nominal_current)
+        by_inom = ~by_rth & _positive(i_nom) & _positive(r_m)
+        thermal_known = by_rth | by_inom
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            limit_rth = (t_max - move.ambient) / np.where(by_rth, r_th, 1.0)
+            limit_inom = i_nom * i_nom * r_m
+        diss_limit = np.where(by_rth, limit_rth, np.where(by_inom, limit_inom, np.inf))
         unchecked |= np.where(thermal_known, np.uint32(0), np.uint32(THERMAL))
     else:
         diss_limit = np.full(n, np.inf)

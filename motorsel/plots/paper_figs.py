@@ -36,13 +36,15 @@ _OBJ_TEXT = {
 }
 
 
-def output_format(path: str | os.PathLike[str]) -> str:
+def output_format(path: str | os.PathLike[str], option: str = "--out") -> str:
     """The image format for ``path`` from its suffix, after checking that it can be written.
 
     Parameters
     ----------
     path : str or path-like
         Output file; its suffix must be ``.png`` or ``.svg`` and its directory must exist and be writable.
+    option : str
+        The command-line option named in error messages.
 
     Returns
     -------
@@ -58,15 +60,17 @@ def output_format(path: str | os.PathLike[str]) -> str:
     fmt = FORMATS.get(p.suffix.lower())
     if fmt is None:
         shown = p.suffix or "(none)"
-        raise InputError(f"--out {str(p)!r}: unsupported file type {shown!r}; use a file name ending in .png or .svg")
+        raise InputError(
+            f"{option} {str(p)!r}: unsupported file type {shown!r}; use a file name ending in .png or .svg"
+        )
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
         what = "is not a directory" if parent.exists() else "does not exist"
-        raise InputError(f"--out {str(p)!r}: {str(parent)!r} {what}")
+        raise InputError(f"{option} {str(p)!r}: {str(parent)!r} {what}")
     if p.is_dir():
-        raise InputError(f"--out {str(p)!r}: is a directory; give a file name ending in .png or .svg")
+        raise InputError(f"{option} {str(p)!r}: is a directory; give a file name ending in .png or .svg")
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError(f"--out {str(p)!r}: directory {str(parent)!r} is not writable")
+        raise InputError(f"{option} {str(p)!r}: directory {str(parent)!r} is not writable")
     return fmt
 
 

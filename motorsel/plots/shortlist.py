@@ -85,6 +85,13 @@ def figure_shortlist(result: RankResult, kind: str = "power", annotate: int = 10
         ax.set_ylabel("minimum move time at the voltage limit [s]")
         ax.set_xscale("log")
         ax.set_yscale("log")
+    from matplotlib.ticker import FuncFormatter
+
+    plain = FuncFormatter(lambda v, _pos: f"{v:g}")  # "8", "0.02" rather than "8 x 10^0" on short log ranges
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_formatter(plain)
+        axis.set_minor_formatter(plain)
+    ax.tick_params(which="minor", labelsize=7)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, framealpha=0.9)
     shown = len(result.indices())
