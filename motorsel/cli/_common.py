@@ -27,10 +27,16 @@ JsonOption = Annotated[bool, typer.Option("--json", help="Print machine-readable
 
 
 def console():
-    """The stdout rich console (created lazily)."""
+    """The stdout rich console (created lazily).
+
+    Piped or captured output is not squeezed into 80 columns: wide tables stay readable in files and logs.
+    """
     from rich.console import Console
 
-    return Console(highlight=False)
+    out = Console(highlight=False)
+    if not out.is_terminal:
+        out = Console(highlight=False, width=max(out.width, 180))
+    return out
 
 
 def err_console():

@@ -169,12 +169,9 @@ def _split(text: str) -> list[str]:
 
 def render(result: RankResult) -> None:
     """Print the header (the move and P_l), the ranked table and the footer (counts, reasons)."""
-    from rich.console import Console
     from rich.table import Table
 
     out = console()
-    if not out.is_terminal:  # piped or captured: do not squeeze the table into 80 columns
-        out = Console(highlight=False, width=max(out.width, 180))
     out.print(header_text(result), soft_wrap=True)
     idx = result.indices()
     if len(idx):
