@@ -16,7 +16,7 @@ app = typer.Typer(
     help=(
         "Pick the right electric motor and gear ratio for moving an inertial load a given distance in a "
         "given time (Meier & Raider, IBM J. Res. Develop. 1976).\n\n"
-        "Example: motorsel paper table1"
+        "Example: motorsel rank data/examples/pick_and_place.toml"
     ),
     no_args_is_help=True,
     add_completion=False,

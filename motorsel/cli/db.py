@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from motorsel.cli._common import DbOption, cli_errors
+from motorsel.cli._common import DbOption, JsonOption, cli_errors, print_json
 
 app = typer.Typer(
     help=(
@@ -78,3 +78,30 @@ def downgrade_command(
         dbmod.downgrade(engine, revision)
         after = dbmod.current_revision(engine)
     typer.echo(f"{target.display}: downgraded from {before or 'empty'} to {after or 'base (no tables)'}")
+
+
+@app.command("seed")
+@cli_errors
+def seed_command(db: DbOption = None, as_json: JsonOption = False) -> None:
+    """Import the bundled catalogues (catalogs/bundled.toml) into the database, in one transaction.
+
+    The default database is seeded automatically on first use; use this for a database chosen with --db or
+    $MOTORSEL_DB (a team's PostgreSQL server, say).  Files already imported unchanged are left as they are.
+
+    Example: motorsel db seed --db postgresql+psycopg://user@host/motorsel
+    """
+    from motorsel.catalog import db as dbmod
+    from motorsel.catalog.bootstrap import import_bundled
+
+    target = dbmod.resolve_url(db)
+    with dbmod.opened(db, bootstrap=False) as engine, dbmod.write_transaction(engine) as conn:
+        results = import_bundled(conn, progress=not as_json)
+    if as_json:
+        print_json({"database": target.display, "files": [r.as_dict() for r in results]})
+        return
+    for r in results:
+        typer.echo(
+            f"{r.file}: {r.status}; {r.inserted} inserted, {r.updated} updated, {r.unchanged} unchanged"
+            + (f", {r.pairs} pairs" if r.pairs else "")
+        )
+    typer.echo(f"{target.display}: seeded with {len(results)} bundled files")
