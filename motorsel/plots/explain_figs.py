@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from motorsel.errors import InputError
+from motorsel.plots._ticks import plain_log_ticks
 from motorsel.plots.paper_figs import _new_figure, _save
 
 if TYPE_CHECKING:
@@ -174,6 +175,7 @@ def figure_ratio_sweep(ex: Explanation) -> Figure:
     y = rs["min_move_time"] * 1e3
     lo = min(float(np.min(y)), rs["move_time"] * 1e3)
     ax.set_ylim(lo * 0.8, max(lo * 20.0, rs["move_time"] * 1e3 * 3.0))
+    plain_log_ticks(ax, "y")
     ax.set_xlabel("gear ratio G (motor turns per load turn)")
     ax.set_ylabel("minimum move time at the voltage limit [ms]")
     ax.grid(True, which="both", alpha=0.3)
@@ -204,6 +206,7 @@ def figure_series_sweep(ex: Explanation) -> Figure:
         ax.grid(True, alpha=0.35)
         ax.legend(fontsize=8, framealpha=0.9)
     ax1.set_yscale("log")  # the motor's P_m is often far above what the move needs
+    plain_log_ticks(ax1, "y")
     ax2.set_ylim(bottom=0.0)
     ax2.set_xlim(0.0, float(rho[-1]))
     fig.suptitle(f"4  Series resistance: what the motor needs and dissipates\n{_title(ex)}", fontsize=10)

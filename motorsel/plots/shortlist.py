@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from motorsel.errors import InputError
+from motorsel.plots._ticks import plain_log_ticks
 from motorsel.plots.paper_figs import _new_figure, _save, output_format
 
 if TYPE_CHECKING:
@@ -85,13 +86,7 @@ def figure_shortlist(result: RankResult, kind: str = "power", annotate: int = 10
         ax.set_ylabel("minimum move time at the voltage limit [s]")
         ax.set_xscale("log")
         ax.set_yscale("log")
-    from matplotlib.ticker import FuncFormatter
-
-    plain = FuncFormatter(lambda v, _pos: f"{v:g}")  # "8", "0.02" rather than "8 x 10^0" on short log ranges
-    for axis in (ax.xaxis, ax.yaxis):
-        axis.set_major_formatter(plain)
-        axis.set_minor_formatter(plain)
-    ax.tick_params(which="minor", labelsize=7)
+    plain_log_ticks(ax)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, framealpha=0.9)
     shown = len(result.indices())
