@@ -84,13 +84,35 @@ def one_minus_tanh(x: ArrayLike) -> FloatArray:
 
 
 def sech_sq(x: ArrayLike) -> FloatArray:
-    """``sech(x)**2 = 1 - tanh(x)**2`` without overflow (``4 e^{-2|x|} / (1 + e^{-2|x|})^2``)."""
+    """``sech(x)**2 = 1 - tanh(x)**2`` without overflow (``4 e^{-2|x|} / (1 + e^{-2|x|})^2``).
+
+    Parameters
+    ----------
+    x : float or array_like
+        Argument (dimensionless).
+
+    Returns
+    -------
+    ndarray
+        Same shape as ``x``.
+    """
     e = np.exp(-2.0 * np.abs(_arr(x)))
     return 4.0 * e / (1.0 + e) ** 2
 
 
 def tanh_over_x(x: ArrayLike) -> FloatArray:
-    """``tanh(x) / x``, equal to 1 at ``x = 0``."""
+    """``tanh(x) / x``, equal to 1 at ``x = 0``.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Argument (dimensionless).
+
+    Returns
+    -------
+    ndarray
+        Same shape as ``x``.
+    """
     a = _arr(x)
     x2 = a * a
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -99,7 +121,18 @@ def tanh_over_x(x: ArrayLike) -> FloatArray:
 
 
 def expm1_over_x(x: ArrayLike) -> FloatArray:
-    """``(exp(x) - 1) / x``, equal to 1 at ``x = 0``, for ``x <= ~700``."""
+    """``(exp(x) - 1) / x``, equal to 1 at ``x = 0``, for ``x <= ~700``.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Argument (dimensionless), at most ~700.
+
+    Returns
+    -------
+    ndarray
+        Same shape as ``x``.
+    """
     a = _arr(x)
     with np.errstate(divide="ignore", invalid="ignore"):
         direct = np.expm1(a) / a
@@ -110,6 +143,16 @@ def expm1_minus_x_over_sq(x: ArrayLike) -> FloatArray:
     """``(exp(x) - 1 - x) / x**2``, equal to 1/2 at ``x = 0``, for ``x <= ~700``.
 
     Below ``|x| = 0.25`` the Taylor series (to ``x^14``) is used, so no digits are lost to cancellation.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Argument (dimensionless), at most ~700.
+
+    Returns
+    -------
+    ndarray
+        Same shape as ``x``.
     """
     a = _arr(x)
     # sum_{k>=0} x^k / (k+2)!, Horner form, 15 terms: truncation below 1e-20 relative for |x| < 0.25.
@@ -127,6 +170,16 @@ def arccosh_exp(x: ArrayLike) -> FloatArray:
 
     For ``x >= 1`` it is ``x + log1p(sqrt(1 - e^{-2x}))``; below, with ``u = expm1(x)``,
     ``log1p(u + sqrt(u (u + 2)))`` (which behaves as ``sqrt(2 x)`` near 0).
+
+    Parameters
+    ----------
+    x : float or array_like
+        Argument (dimensionless), >= 0.
+
+    Returns
+    -------
+    ndarray
+        Same shape as ``x``.
     """
     a = _arr(x)
     am = np.minimum(a, 1.0)
@@ -140,13 +193,34 @@ def f_ratio(gamma: ArrayLike) -> FloatArray:
     """``f(Gamma) = Gamma tanh(Gamma) / ln cosh(Gamma)``: 2 at 0, decreasing to 1 as ``Gamma -> inf``.
 
     This ratio appears in every optimality condition (it is ``d ln(ln cosh G) / d ln G``).
+
+    Parameters
+    ----------
+    gamma : float or array_like
+        ``Gamma`` (dimensionless, >= 0).
+
+    Returns
+    -------
+    ndarray
+        ``f`` in (1, 2].
     """
     g = _arr(gamma)
     return tanh_over_x(g) / ln_cosh_over_sq(g)
 
 
 def f_ratio_minus_one(gamma: ArrayLike) -> FloatArray:
-    """``f(Gamma) - 1`` without cancellation for large ``Gamma`` (where it behaves as ``ln 2 / Gamma``)."""
+    """``f(Gamma) - 1`` without cancellation for large ``Gamma`` (where it behaves as ``ln 2 / Gamma``).
+
+    Parameters
+    ----------
+    gamma : float or array_like
+        ``Gamma`` (dimensionless, >= 0).
+
+    Returns
+    -------
+    ndarray
+        ``f - 1`` in (0, 1].
+    """
     g = _arr(gamma)
     gl = np.maximum(g, 1.0)
     e = np.exp(-2.0 * gl)
@@ -157,7 +231,18 @@ def f_ratio_minus_one(gamma: ArrayLike) -> FloatArray:
 
 
 def f_ratio_derivative(gamma: ArrayLike) -> FloatArray:
-    """``df/dGamma`` of :func:`f_ratio` (series below 0.05, closed forms above; tends to ``-ln 2 / Gamma^2``)."""
+    """``df/dGamma`` of :func:`f_ratio` (series below 0.05, closed forms above; tends to ``-ln 2 / Gamma^2``).
+
+    Parameters
+    ----------
+    gamma : float or array_like
+        ``Gamma`` (dimensionless, >= 0).
+
+    Returns
+    -------
+    ndarray
+        ``df/dGamma`` (<= 0).
+    """
     g = _arr(gamma)
     with np.errstate(over="ignore", under="ignore"):  # huge Gamma: the true value underflows to -0
         g2 = g * g

@@ -93,9 +93,7 @@ def _g_and_derivative(objective: str, gam: FloatArray) -> tuple[FloatArray, Floa
     # dg/dGamma = O(Gamma^3) for small Gamma: the difference of two O(Gamma) series would cancel, so the
     # series of the difference itself is used there.
     dg_series = (
-        g
-        * g2
-        * (-4.0 / 15.0 + g2 * (5.0 / 21.0 + g2 * (-34.0 / 225.0 + g2 * (2095.0 / 24948.0 - g2 * 0.04350706))))
+        g * g2 * (-4.0 / 15.0 + g2 * (5.0 / 21.0 + g2 * (-34.0 / 225.0 + g2 * (2095.0 / 24948.0 - g2 * 0.04350706))))
     )
     return 2.0 * fm1 - h, np.where(series_region, dg_series, 2.0 * fp - dh_direct)
 
@@ -119,7 +117,19 @@ def g_function(objective: str, gam: ArrayLike) -> FloatArray:
 
 
 def g_derivative(objective: str, gam: ArrayLike) -> FloatArray:
-    """``dg/dGamma`` of :func:`g_function`."""
+    """``dg/dGamma`` of :func:`g_function`.
+
+    Parameters
+    ----------
+    objective : {"rated", "peak", "average"}
+    gam : float or array_like
+        ``Gamma`` (> 0).
+
+    Returns
+    -------
+    ndarray
+        ``dg/dGamma`` (dimensionless).
+    """
     _check_objective(objective)
     return _g_and_derivative(objective, np.asarray(gam, dtype=np.float64))[1]
 
@@ -129,6 +139,15 @@ def asymptotic_gamma(objective: str) -> float:
     """Optimum ``Gamma = eta tau_s / 2`` in the limit ``tau_s -> infinity`` (Table 1, first row).
 
     The root of ``g(Gamma) = 0`` (``inf`` for ``"average"``, whose ``g`` is positive for every ``Gamma``).
+
+    Parameters
+    ----------
+    objective : {"rated", "peak", "average"}
+
+    Returns
+    -------
+    float
+        ``Gamma_inf`` (dimensionless), ``math.inf`` for ``"average"``.
     """
     _check_objective(objective)
     if objective == "average":
@@ -299,6 +318,10 @@ def asymptotes(objective: str) -> dict[str, float]:
     ``Gamma_inf = inf``, ``psi_io`` and ``psi_ir`` are unbounded and ``psi_iav -> 1/4`` (evaluated from the
     same expression at a Gamma large enough for ``ln cosh Gamma / Gamma`` to equal 1 in float64).
 
+    Parameters
+    ----------
+    objective : {"rated", "peak", "average"}
+
     Returns
     -------
     dict
@@ -322,7 +345,13 @@ def asymptotes(objective: str) -> dict[str, float]:
 
 
 def table1() -> dict[str, dict[str, float]]:
-    """The paper's Table 1, computed: ``{"rated": {...}, "peak": {...}, "average": {...}}``."""
+    """The paper's Table 1, computed: ``{"rated": {...}, "peak": {...}, "average": {...}}``.
+
+    Returns
+    -------
+    dict
+        One :func:`asymptotes` dict per objective (``math.inf`` where unbounded).
+    """
     return {obj: asymptotes(obj) for obj in OBJECTIVES}
 
 

@@ -150,7 +150,17 @@ def eta_from_gear(gear_ratio: ArrayLike, motor_inertia: ArrayLike, load_inertia:
 def one_minus_eta_from_gear(gear_ratio: ArrayLike, motor_inertia: ArrayLike, load_inertia: ArrayLike) -> FloatArray:
     """``1 - eta = I_l / (I_l + G^2 I_m)``, computed without the cancellation of ``1 - eta``.
 
-    Parameters are as for :func:`eta_from_gear`.
+    Parameters
+    ----------
+    gear_ratio : float or array_like
+        ``G`` = motor angle / load angle (dimensionless, > 0).
+    motor_inertia, load_inertia : float or array_like
+        ``I_m`` and ``I_l`` [kg m^2].
+
+    Returns
+    -------
+    ndarray
+        ``1 - eta`` in (0, 1).
     """
     il = _arr(load_inertia)
     return il / (il + _arr(gear_ratio) ** 2 * _arr(motor_inertia))
@@ -190,6 +200,17 @@ def load_no_load_speed(
 
     ``N_l_inf = (1 - eta)^{1/2} eta^{-1/2} I_m^{1/2} I_l^{-1/2} N_m_inf``.
 
+    Parameters
+    ----------
+    eta : float or array_like
+        Inertia ratio in (0, 1).
+    motor_inertia, load_inertia : float or array_like
+        ``I_m`` and ``I_l`` [kg m^2].
+    motor_no_load_speed : float or array_like
+        ``N_m_inf`` [rad/s].
+    one_minus_eta : float or array_like, optional
+        ``1 - eta`` if known more accurately than by subtraction.
+
     Returns
     -------
     ndarray
@@ -225,17 +246,54 @@ def optimum_motor_inertia(
 
 
 def gamma(eta: ArrayLike, tau_s: ArrayLike) -> FloatArray:
-    """``Gamma = eta tau_s / 2`` (Eq. 33): the motor's damping of the move (dimensionless)."""
+    """``Gamma = eta tau_s / 2`` (Eq. 33): the motor's damping of the move (dimensionless).
+
+    Parameters
+    ----------
+    eta : float or array_like
+        Inertia ratio in (0, 1).
+    tau_s : float or array_like
+        Normalised move time ``T_s / T_m`` (> 0).
+
+    Returns
+    -------
+    ndarray
+        ``Gamma`` (dimensionless).
+    """
     return 0.5 * _arr(eta) * _arr(tau_s)
 
 
 def delta_from_gamma(gamma_: ArrayLike) -> FloatArray:
-    """``Delta = Gamma^2 / ln cosh Gamma`` (Eq. 26), the normalised drive; tends to 2 as ``Gamma -> 0``."""
+    """``Delta = Gamma^2 / ln cosh Gamma`` (Eq. 26), the normalised drive; tends to 2 as ``Gamma -> 0``.
+
+    Parameters
+    ----------
+    gamma_ : float or array_like
+        ``Gamma = eta tau_s / 2`` (dimensionless, > 0).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless, same shape as ``gamma_``.
+    """
     return 1.0 / ln_cosh_over_sq(gamma_)
 
 
 def delta(eta: ArrayLike, tau_s: ArrayLike) -> FloatArray:
-    """``Delta`` as a function of ``eta`` and ``tau_s`` (Eq. 35)."""
+    """``Delta`` as a function of ``eta`` and ``tau_s`` (Eq. 35).
+
+    Parameters
+    ----------
+    eta : float or array_like
+        Inertia ratio in (0, 1).
+    tau_s : float or array_like
+        Normalised move time ``T_s / T_m`` (> 0).
+
+    Returns
+    -------
+    ndarray
+        ``Delta`` (dimensionless).
+    """
     return delta_from_gamma(gamma(eta, tau_s))
 
 
@@ -244,6 +302,16 @@ def speed_ratio_ultimate_to_average(gamma_: ArrayLike) -> FloatArray:
 
     The ratio of the ultimate (no-load) load speed to the average speed of the move, ``N_l_inf T_s / N_ls``.
     Tends to ``2 / Gamma`` for small ``Gamma`` and to 1 for large ``Gamma``.
+
+    Parameters
+    ----------
+    gamma_ : float or array_like
+        ``Gamma = eta tau_s / 2`` (dimensionless, > 0).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless, same shape as ``gamma_``.
     """
     g = _arr(gamma_)
     return 1.0 / (g * ln_cosh_over_sq(g))
@@ -253,6 +321,16 @@ def reversal_time(gamma_: ArrayLike) -> FloatArray:
     """Normalised instant of torque reversal ``alpha_r = 1/2 + ln cosh(Gamma) / (2 Gamma)`` (Eq. 21).
 
     Lies in [1/2, 1): 1/2 for a constant-torque (triangular) move, approaching 1 for large ``Gamma``.
+
+    Parameters
+    ----------
+    gamma_ : float or array_like
+        ``Gamma = eta tau_s / 2`` (dimensionless, > 0).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless, same shape as ``gamma_``.
     """
     g = _arr(gamma_)
     return 0.5 + 0.5 * g * ln_cosh_over_sq(g)
@@ -262,13 +340,34 @@ def reversal_velocity(gamma_: ArrayLike) -> FloatArray:
     """Normalised velocity at torque reversal ``nu_r' = Gamma tanh Gamma / ln cosh Gamma`` (Eq. 27).
 
     This is the peak of ``d nu / d alpha``; 2 for a triangular move, 1 for a rectangular one.
+
+    Parameters
+    ----------
+    gamma_ : float or array_like
+        ``Gamma = eta tau_s / 2`` (dimensionless, > 0).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless, same shape as ``gamma_``.
     """
     g = _arr(gamma_)
     return tanh_over_x(g) / ln_cosh_over_sq(g)
 
 
 def reversal_speed_ratio(gamma_: ArrayLike) -> FloatArray:
-    """Motor speed at reversal over ultimate speed, ``N_mr / N_m_inf = tanh Gamma`` (Eq. 41)."""
+    """Motor speed at reversal over ultimate speed, ``N_mr / N_m_inf = tanh Gamma`` (Eq. 41).
+
+    Parameters
+    ----------
+    gamma_ : float or array_like
+        ``Gamma = eta tau_s / 2`` (dimensionless, > 0).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless, same shape as ``gamma_``.
+    """
     return np.tanh(_arr(gamma_))
 
 
@@ -360,7 +459,19 @@ def psi_m(eta: ArrayLike, tau_s: ArrayLike, one_minus_eta: ArrayLike | None = No
 def psi_io(eta: ArrayLike, tau_s: ArrayLike, one_minus_eta: ArrayLike | None = None) -> FloatArray:
     """Normalised input power at stall ``psi_io = 4 psi_m = P_io / P_l`` (Eqs. 38, 39).
 
-    Parameters are as for :func:`psi_m`.
+    Parameters
+    ----------
+    eta : float or array_like
+        Inertia ratio in (0, 1).
+    tau_s : float or array_like
+        Normalised move time ``T_s / T_m`` (> 0).
+    one_minus_eta : float or array_like, optional
+        ``1 - eta`` if known more accurately than by subtraction.
+
+    Returns
+    -------
+    ndarray
+        The normalised power (power / ``P_l``, dimensionless), broadcast shape of the inputs.
     """
     return 4.0 * psi_m(eta, tau_s, one_minus_eta)
 
@@ -369,7 +480,20 @@ def psi_ir(eta: ArrayLike, tau_s: ArrayLike, one_minus_eta: ArrayLike | None = N
     """Normalised peak input power, drawn just after torque reversal (Eq. 42).
 
     ``psi_ir = psi_io (1 + tanh Gamma)``: between ``psi_io`` and ``2 psi_io``.
-    Parameters are as for :func:`psi_m`.
+
+    Parameters
+    ----------
+    eta : float or array_like
+        Inertia ratio in (0, 1).
+    tau_s : float or array_like
+        Normalised move time ``T_s / T_m`` (> 0).
+    one_minus_eta : float or array_like, optional
+        ``1 - eta`` if known more accurately than by subtraction.
+
+    Returns
+    -------
+    ndarray
+        The normalised power (power / ``P_l``, dimensionless), broadcast shape of the inputs.
     """
     g = gamma(eta, tau_s)
     return psi_io(eta, tau_s, one_minus_eta) * (1.0 + np.tanh(g))
@@ -380,7 +504,21 @@ def psi_iav(eta: ArrayLike, tau_s: ArrayLike, one_minus_eta: ArrayLike | None = 
 
     ``psi_iav = psi_io tanh(Gamma) / Gamma = Gamma^2 tanh Gamma / (4 (1 - eta) ln^2 cosh Gamma)``.
     With no losses but ``i^2 R`` this is also the motor's average dissipation (the kinetic energy is
-    returned to zero at the end of the move).  Parameters are as for :func:`psi_m`.
+    returned to zero at the end of the move).
+
+    Parameters
+    ----------
+    eta : float or array_like
+        Inertia ratio in (0, 1).
+    tau_s : float or array_like
+        Normalised move time ``T_s / T_m`` (> 0).
+    one_minus_eta : float or array_like, optional
+        ``1 - eta`` if known more accurately than by subtraction.
+
+    Returns
+    -------
+    ndarray
+        The normalised power (power / ``P_l``, dimensionless), broadcast shape of the inputs.
     """
     g = gamma(eta, tau_s)
     return psi_io(eta, tau_s, one_minus_eta) * tanh_over_x(g)
@@ -392,7 +530,20 @@ PSI_FUNCTIONS = {"rated": psi_io, "peak": psi_ir, "average": psi_iav}
 
 
 def psi(objective: str, eta: ArrayLike, tau_s: ArrayLike, one_minus_eta: ArrayLike | None = None) -> FloatArray:
-    """The normalised power minimised by ``objective`` (``"rated"``, ``"peak"`` or ``"average"``)."""
+    """The normalised power minimised by ``objective`` (``"rated"``, ``"peak"`` or ``"average"``).
+
+    Parameters
+    ----------
+    objective : {"rated", "peak", "average"}
+        ``rated`` -> ``psi_io``, ``peak`` -> ``psi_ir``, ``average`` -> ``psi_iav``.
+    eta, tau_s, one_minus_eta
+        As for :func:`psi_m`.
+
+    Returns
+    -------
+    ndarray
+        The normalised power (dimensionless).
+    """
     try:
         fn = PSI_FUNCTIONS[objective]
     except KeyError:
@@ -432,6 +583,17 @@ def time_for_distance(
 
     Eq. 52 (the inverse of :func:`distance_in_time`).  ``distance`` ``N_ls`` [rad]; other parameters as
     for :func:`distance_in_time`.
+
+    Parameters
+    ----------
+    distance : float or array_like
+        Load distance ``N_ls`` [rad].
+    eta : float or array_like
+        Inertia ratio in (0, 1).
+    time_constant : float or array_like
+        ``T_m`` [s].
+    load_no_load_speed_ : float or array_like
+        ``N_l_inf = N_m_inf / G`` [rad/s].
 
     Returns
     -------
@@ -478,7 +640,18 @@ def with_series_resistance(
 
 
 def motor_dissipation_share(rho: ArrayLike) -> FloatArray:
-    """Share of the supply's input power dissipated in the motor with series resistance: ``1 / (1 + rho)``."""
+    """Share of the supply's input power dissipated in the motor with series resistance: ``1 / (1 + rho)``.
+
+    Parameters
+    ----------
+    rho : float or array_like
+        ``R_e / R_m`` (>= 0).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless share in (0, 1].
+    """
     return 1.0 / (1.0 + _arr(rho))
 
 
