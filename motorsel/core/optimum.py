@@ -218,15 +218,38 @@ def optimal_gamma(tau_s: ArrayLike, objective: str = "rated", *, max_iter: int =
 _BLOCK = 1 << 14
 
 
+# Starting values: log Gamma_opt tabulated on a UNIFORM grid of log tau_s, so a lookup is arithmetic (no
+# binary search) and linear interpolation is within ~1e-6 of the root: two Newton steps then reach the
+# ~1e-16 evaluation noise.  Outside the grid, asymptotic starting values and a few more steps.
+_LOG_TAU_LO, _LOG_TAU_HI, _N_UNIFORM = math.log(1e-9), math.log(1e9), 8193
+
+
+@functools.cache
+def _uniform_table(objective: str) -> FloatArray:
+    """``log Gamma_opt`` at ``tau_s = exp(linspace(_LOG_TAU_LO, _LOG_TAU_HI, _N_UNIFORM))`` (solved once)."""
+    lt, lg = _table(objective)
+    log_tau = np.linspace(_LOG_TAU_LO, _LOG_TAU_HI, _N_UNIFORM)
+    tau = np.exp(log_tau)
+    start = np.exp(np.interp(log_tau, lt, lg))
+    return np.log(_newton(objective, tau, start, 60))
+
+
 def _solve_block(objective: str, tau: FloatArray, max_iter: int) -> FloatArray:
     """Newton's method on ``Phi(Gamma) = 2 Gamma / tau_s - g / (1 + g)`` for one block of ``tau_s``."""
-    lt, lg = _table(objective)
+    table = _uniform_table(objective)
     logt = np.log(tau)
-    gam = np.exp(np.interp(logt, lt, lg))
+    x = (logt - _LOG_TAU_LO) * ((_N_UNIFORM - 1) / (_LOG_TAU_HI - _LOG_TAU_LO))
+    i = np.clip(x.astype(np.int64), 0, _N_UNIFORM - 2)
+    frac = np.clip(x - i, 0.0, 1.0)
+    gam = np.exp(table[i] + frac * (table[i + 1] - table[i]))
     # outside the table: asymptotic starting values
-    gam = np.where(logt < lt[0], 0.25 * tau, gam)
+    gam = np.where(logt < _LOG_TAU_LO, 0.25 * tau, gam)
     if objective == "average":
-        gam = np.where(logt > lt[-1], np.sqrt(tau * math.log(2.0)), gam)
+        gam = np.where(logt > _LOG_TAU_HI, np.sqrt(tau * math.log(2.0)), gam)
+    return _newton(objective, tau, gam, max_iter)
+
+
+def _newton(objective: str, tau: FloatArray, gam: FloatArray, max_iter: int) -> FloatArray:
     two_over_tau = 2.0 / tau
     for _ in range(max_iter):
         g, dg = _g_and_derivative(objective, gam)
@@ -235,8 +258,9 @@ def _solve_block(objective: str, tau: FloatArray, max_iter: int) -> FloatArray:
         new = gam - step
         # keep Gamma positive (halve instead of stepping through zero)
         new = np.where(new > 0.0, new, 0.5 * gam)
-        # 1e-12 relative: the next step is then ~1e-24 (quadratic), below the ~2e-16 evaluation noise.
-        converged = bool(np.all(np.abs(step) <= 1e-12 * gam))
+        # Quadratic convergence: after a step below 1e-10 (relative) the error left is ~1e-20, far below
+        # the ~2e-16 noise of evaluating g, so this step is the last one needed.
+        converged = bool(np.all(np.abs(step) <= 1e-10 * gam))
         gam = new
         if converged:
             break
