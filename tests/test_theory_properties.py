@@ -9,21 +9,19 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis_helpers import eta_near_zero_and_one, log_floats
 
 from motorsel.core import optimum, theory
 
 SETTINGS = settings(max_examples=150, deadline=None)
 EPS = np.finfo(np.float64).eps
 
-taus = st.floats(min_value=1e-6, max_value=1e6, allow_nan=False, allow_infinity=False)
-etas = st.one_of(
-    st.floats(min_value=1e-300, max_value=1.0, exclude_min=False, exclude_max=True, allow_subnormal=False).filter(
-        lambda e: e > 0.0
-    ),
-    st.sampled_from([1e-300, 1e-12, 0.5, 1 - 1e-12]),
-)
-omes = st.floats(min_value=1e-300, max_value=0.5, allow_subnormal=False)  # small 1 - eta, given explicitly
-gammas = st.floats(min_value=1e-8, max_value=1e5)
+# log-spread: plain st.floats(1e-6, 1e6) puts ~85 % of the examples above 1e5 (see hypothesis_helpers)
+taus = log_floats(1e-6, 1e6)
+etas = st.one_of(eta_near_zero_and_one(1e-300), st.sampled_from([1e-300, 1e-12, 0.5, 1 - 1e-12]))
+omes = log_floats(1e-300, 0.5)  # small 1 - eta, given explicitly
+gammas = log_floats(1e-8, 1e5)
+rhos = st.one_of(st.just(0.0), log_floats(1e-9, 100.0))
 objectives = st.sampled_from(optimum.OBJECTIVES)
 PSI = {"rated": theory.psi_io, "peak": theory.psi_ir, "average": theory.psi_iav}
 
@@ -82,7 +80,7 @@ def test_optimum_is_a_minimum(tau: float, objective: str) -> None:
 
 
 @SETTINGS
-@given(tau=st.floats(min_value=1e-6, max_value=1e-2), objective=objectives)
+@given(tau=log_floats(1e-6, 1e-2), objective=objectives)
 def test_small_tau_limit_is_the_inertia_match(tau: float, objective: str) -> None:
     """For moves short against the time constant the torque is constant and the optimum is ``eta = 1/2``.
 
@@ -121,7 +119,7 @@ def test_optimum_monotonicity_on_a_dense_grid() -> None:
 
 
 @SETTINGS
-@given(tau=taus, rho1=st.floats(0.0, 100.0), rho2=st.floats(0.0, 100.0))
+@given(tau=taus, rho1=rhos, rho2=rhos)
 def test_series_resistance_never_raises_the_rated_power(tau: float, rho1: float, rho2: float) -> None:
     """Paper, "Series resistance": the motor's own rating ``psi_io*(tau_s*) / (4 (1 + rho))`` at the optimum for
     ``tau_s* = tau_s / (1 + rho)`` does not increase with rho (Table 2)."""
@@ -175,7 +173,12 @@ def test_profile_shape(gam: float) -> None:
 
 
 @SETTINGS
-@given(t_s=st.floats(1e-4, 1e3), eta=st.floats(1e-9, 0.999), t_m=st.floats(1e-4, 1.0), nl=st.floats(1e-2, 1e4))
+@given(
+    t_s=log_floats(1e-4, 1e3),
+    eta=st.one_of(log_floats(1e-9, 0.5), log_floats(1e-3, 0.5).map(lambda o: 1.0 - o)),
+    t_m=log_floats(1e-4, 1.0),
+    nl=log_floats(1e-2, 1e4),
+)
 def test_eq51_and_eq52_are_inverses(t_s: float, eta: float, t_m: float, nl: float) -> None:
     d = theory.distance_in_time(t_s, eta, t_m, nl)
     assert np.isfinite(d) and d > 0.0
