@@ -10,8 +10,9 @@ import sys
 import numpy as np
 import pytest
 from engine_helpers import MAXON_ROWS, make_catalog, random_catalog
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from hypothesis_helpers import log_floats
 from scipy.optimize import minimize_scalar
 
 from motorsel.core import theory
@@ -47,17 +48,26 @@ PAIRS = (
 )
 CAT = make_catalog(MAXON_ROWS, PAIRS)
 
+# log-spread (plain st.floats put most examples in the top decade: heavy, long, slow moves only)
 moves = st.builds(
     dict,
-    load_inertia=st.floats(1e-6, 1e-1),
-    distance=st.floats(0.05, 100.0),
-    move_time=st.floats(0.005, 2.0),
+    load_inertia=log_floats(1e-6, 1e-1),
+    distance=log_floats(0.05, 100.0),
+    move_time=log_floats(0.005, 2.0),
+)
+# moves that the random catalogue's motors can mostly make (measured: 99 % of draws leave >= 2 feasible
+# candidates, median 150 of 200), so that the ranking order is checked on real lists, not on empty ones
+feasible_moves = st.builds(
+    dict,
+    load_inertia=log_floats(1e-7, 1e-3),
+    distance=log_floats(0.05, 10.0),
+    move_time=log_floats(0.05, 2.0),
 )
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @SETTINGS
-@given(moves, st.sampled_from([None, 12.0, 48.0]), st.floats(0.0, 3.0))
+@given(moves, st.sampled_from([None, 12.0, 48.0]), st.one_of(st.just(0.0), log_floats(1e-6, 3.0)))
 def test_just_feasible_at_voltage_limit_has_min_move_time_equal_to_move_time(mv, vmax, rho) -> None:
     """Re-plan each candidate's move in its own minimum time: it then needs exactly the voltage limit."""
     first = evaluate(MoveSpec(**mv, voltage_max=vmax, series_resistance="rho", series_value=rho), CAT)
@@ -92,7 +102,11 @@ def test_fit_is_psi_over_its_true_minimum(mv, objective) -> None:
 
 
 @SETTINGS
-@given(moves, st.lists(st.floats(0.0, 50.0), min_size=2, max_size=5), st.sampled_from(["rated", "peak", "average"]))
+@given(
+    moves,
+    st.lists(st.one_of(st.just(0.0), log_floats(1e-6, 50.0)), min_size=2, max_size=5),
+    st.sampled_from(["rated", "peak", "average"]),
+)
 def test_more_series_resistance_never_raises_required_rated_power(mv, rhos, objective) -> None:
     rhos = sorted(rhos)
     power = [
@@ -106,10 +120,11 @@ def test_more_series_resistance_never_raises_required_rated_power(mv, rhos, obje
 
 
 @SETTINGS
-@given(moves, st.sampled_from(OBJECTIVES), st.sampled_from([None, 24.0]), st.sampled_from([None, 10.0]))
+@given(feasible_moves, st.sampled_from(OBJECTIVES), st.sampled_from([None, 24.0]), st.sampled_from([None, 10.0]))
 def test_ranking_order_matches_its_key(mv, objective, vmax, imax) -> None:
     cat = random_catalog(40, 3, seed=7, complete=False)
     res = evaluate(MoveSpec(**mv, objective=objective, voltage_max=vmax, current_max=imax, dwell=0.1), cat)
+    assume(np.count_nonzero(res.feasible) >= 2)  # an order of 0 or 1 candidates checks nothing
     assert sorted(res.order.tolist()) == np.flatnonzero(res.feasible).tolist()
     key = {
         "rated": res.P_m,
@@ -129,9 +144,9 @@ def test_ranking_order_matches_its_key(mv, objective, vmax, imax) -> None:
 
 @settings(max_examples=60, deadline=None)
 @given(
-    st.floats(1e-12, 1e3),
-    st.floats(1e-6, 1e4),
-    st.floats(1e-5, 1e3),
+    log_floats(1e-12, 1e3),
+    log_floats(1e-6, 1e4),
+    log_floats(1e-5, 1e3),
     st.sampled_from(OBJECTIVES),
     st.sampled_from(["none", "auto", "rho", "ohm"]),
 )
