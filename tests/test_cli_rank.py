@@ -114,10 +114,47 @@ def test_plot_writes_the_shortlist(runner: CliRunner, small: None, move_file: Pa
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 5000
 
 
-def test_unchecked_limits_are_shown_in_the_table(runner: CliRunner, small: None, move_file: Path) -> None:
+def test_unchecked_limits_are_shown_in_the_table(
+    runner: CliRunner, move_file: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A motor without a max speed and a gearhead without an input inertia: their rows say so, the others not.
+
+    (The small catalogue alone has every limit, so its "not checked" column is empty in every row.)"""
+    import dataclasses
+
+    import numpy as np
+
+    import motorsel.selection as sel
+
+    cat = small_catalog()
+    amax = list(cat.motors.part_number).index("110045")
+    speed = cat.motors.max_speed.copy()
+    speed[amax] = np.nan
+    inertia = cat.pairs.inertia.copy()
+    inertia[list(cat.pairs.part_number).index("203113")] = np.nan
+    holed = dataclasses.replace(
+        cat,
+        motors=dataclasses.replace(cat.motors, max_speed=speed),
+        pairs=dataclasses.replace(cat.pairs, inertia=inertia),
+    )
+    monkeypatch.setattr(sel, "load_catalog", lambda db=None, progress=False: holed)
     res = _invoke(runner, "rank", str(move_file), "--top", "0", "--include-infeasible")
     assert res.exit_code == 0, res.output
-    assert "not" in res.output and "checked" in res.output
+    # first line of each table row: its cells; column 14 is "not checked"
+    rows = [[c.strip() for c in ln.split("│")] for ln in res.output.splitlines() if ln.startswith("│")]
+    heads = [r for r in rows if r[2].startswith(("maxon ", "=HYPERLINK"))]
+    assert len(heads) == 12
+    marked = {(r[2], r[3]): r[14] for r in heads if r[14]}
+    assert marked == {
+        ("maxon 110045", "ideal gear 33.6:1"): "speed",
+        ("maxon 110045", "direct"): "speed",
+        ("maxon 148867", "maxon 203113"): "J gear=0",
+    }
+    text = " ".join(res.output.split())
+    assert (
+        "Not checked (catalogue lacks the data): peak speed above the motor's max speed: 2; "
+        "gearhead input inertia (not given: taken as zero, the paper's assumption): 1."
+    ) in text
 
 
 @pytest.mark.parametrize(
