@@ -266,13 +266,25 @@ def test_directory_as_output_is_rejected(tmp_path: Path) -> None:
     _assert_clean_error(run("fig1", "--out", str(d)), "is a directory")
 
 
-@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root can write anywhere")
-def test_unwritable_directory_is_rejected(tmp_path: Path) -> None:
+def test_unwritable_directory_is_rejected(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A read-only directory.  Root may write anywhere (os.access says yes): there the kernel's answer for
+    this one directory is stood in for, so that the check still runs instead of being skipped (it was, in CI)."""
     d = tmp_path / "ro"
     d.mkdir()
     d.chmod(0o555)
+    if os.access(d, os.W_OK):  # root
+        real = os.access
+
+        def access(path, mode, *args, **kwargs):
+            if Path(path) == d and mode & os.W_OK:
+                return False
+            return real(path, mode, *args, **kwargs)
+
+        monkeypatch.setattr(os, "access", access)
     try:
-        _assert_clean_error(run("fig2", "--out", str(d / "f.png")), "not writable")
+        out = d / "f.png"
+        _assert_clean_error(run("fig2", "--out", str(out)), f"--out '{out}': directory '{d}' is not writable")
+        assert list(d.iterdir()) == []
     finally:
         d.chmod(0o755)
 
