@@ -263,14 +263,21 @@ def explain(
     """
     coupling = coupling or Coupling()
     request = as_request(move)
-    for value, where in ((distance, "--distance"), (move_time, "--time")):
+    for value, where, key in ((distance, "--distance", "distance"), (move_time, "--time", "move_time")):
         if value is not None and not (math.isfinite(value) and value > 0):
             raise InputError(f"{where} {value!r}: expected a positive finite value")
+        accepted = None if value is None else eng.check_range(key, value)
+        if accepted:
+            raise InputError(f"{where} {value:g}: outside the supported range {accepted}")
     request = override(request, distance=distance, move_time=move_time)
     if coupling.kind not in eng.COUPLINGS:
         raise InputError(f"coupling {coupling.kind!r}: expected one of {', '.join(eng.COUPLINGS)}")
-    if coupling.ratio is not None and not (math.isfinite(coupling.ratio) and coupling.ratio > 0):
-        raise InputError(f"--ratio {coupling.ratio!r}: expected a gear ratio > 0 (motor turns per load turn)")
+    if coupling.ratio is not None:
+        if not (math.isfinite(coupling.ratio) and coupling.ratio > 0):
+            raise InputError(f"--ratio {coupling.ratio!r}: expected a gear ratio > 0 (motor turns per load turn)")
+        accepted = eng.check_range("ratio", coupling.ratio)
+        if accepted:
+            raise InputError(f"--ratio {coupling.ratio:g}: outside the supported gear ratios {accepted}")
 
     if isinstance(catalog, CatalogArrays):
         arrays = catalog

@@ -49,7 +49,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from motorsel.core.engine import COUPLINGS, OBJECTIVES, MoveSpec
+from motorsel.core.engine import COUPLINGS, OBJECTIVES, MoveSpec, check_range
 from motorsel.errors import MoveFileError, UnitError
 
 #: The valid tables and keys of a move file (order = the order shown in messages).
@@ -208,9 +208,9 @@ def parse_move(
     rank = data.get("rank", {})
 
     kw: dict[str, Any] = {}
-    kw["load_inertia"] = _positive(load["inertia"], "inertia", ctx.where("load", "inertia"))
-    kw["distance"] = _positive(load["distance"], "angle", ctx.where("load", "distance"))
-    kw["move_time"] = _positive(load["time"], "time", ctx.where("load", "time"))
+    kw["load_inertia"] = _ranged(load["inertia"], "inertia", ctx.where("load", "inertia"), "load_inertia")
+    kw["distance"] = _ranged(load["distance"], "angle", ctx.where("load", "distance"), "distance")
+    kw["move_time"] = _ranged(load["time"], "time", ctx.where("load", "time"), "move_time")
     if "kinds" in coupling:
         kw["kinds"] = parse_kinds(coupling["kinds"], ctx.where("coupling", "kinds"))
     if "ratio" in coupling:
@@ -225,7 +225,7 @@ def parse_move(
     if "dwell" in duty:
         kw["dwell"] = _quantity(duty["dwell"], "time", ctx.where("duty", "dwell"), minimum=0.0)
     if "ambient" in duty:
-        kw["ambient"] = _positive(duty["ambient"], "temperature", ctx.where("duty", "ambient"))
+        kw["ambient"] = parse_ambient(duty["ambient"], ctx.where("duty", "ambient"))
     if "objective" in rank:
         kw["objective"] = parse_objective(rank["objective"], ctx.where("rank", "objective"))
     if "include_flagged" in filt:
@@ -298,7 +298,45 @@ def parse_ratio_range(value: Any, where: str) -> tuple[float, float]:
     hi = _quantity(value[1], "dimensionless", where)
     if not (lo > 0 and hi >= lo):
         raise MoveFileError(f"{where} = {value!r}: expected 0 < min <= max, e.g. ratio = [1, 300]")
+    for v in (lo, hi):
+        accepted = check_range("ratio", v)
+        if accepted:
+            raise MoveFileError(f"{where} = {value!r}: {v:g} is outside the supported gear ratios {accepted}")
     return lo, hi
+
+
+def parse_gear_ratio(value: Any, where: str) -> float:
+    """One fixed gear ratio ``G`` (motor turns per load turn) within the supported range."""
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        raise MoveFileError(f"{where} {value!r}: expected a gear ratio > 0 (motor turns per load turn)")
+    try:
+        g = float(value)
+    except ValueError:
+        raise MoveFileError(f"{where} {value!r}: expected a gear ratio > 0 (motor turns per load turn)") from None
+    if not (math.isfinite(g) and g > 0):
+        raise MoveFileError(f"{where} {value!r}: expected a gear ratio > 0 (motor turns per load turn)")
+    accepted = check_range("ratio", g)
+    if accepted:
+        raise MoveFileError(f"{where} {value!r}: outside the supported gear ratios {accepted}")
+    return g
+
+
+#: Ambient temperatures accepted in a move file [K]: -100 degC .. 300 degC.  Wider than any motor's rating;
+#: it catches ``ambient = 25`` (a bare number is SI, i.e. 25 K) and ``"-300 degC"`` (below absolute zero).
+AMBIENT_RANGE_K: tuple[float, float] = (173.15, 573.15)
+
+
+def parse_ambient(value: Any, where: str) -> float:
+    """Ambient temperature [K] within :data:`AMBIENT_RANGE_K`."""
+    t = _quantity(value, "temperature", where)
+    lo, hi = AMBIENT_RANGE_K
+    if not lo <= t <= hi:
+        bare = ' (a bare number is kelvin: write e.g. "25 degC")' if isinstance(value, int | float) else ""
+        raise MoveFileError(
+            f"{where} = {value!r}: {t:.6g} K = {t - 273.15:.6g} degC is outside {lo - 273.15:g} .. "
+            f"{hi - 273.15:g} degC{bare}"
+        )
+    return t
 
 
 def parse_series_resistance(value: Any, where: str) -> tuple[str, float]:
@@ -323,6 +361,10 @@ def parse_series_resistance(value: Any, where: str) -> tuple[str, float]:
         raise MoveFileError(f"{where} = {value!r}: expected {accepted}")
     if not (math.isfinite(rho) and rho >= 0):
         raise MoveFileError(f"{where} = {value!r}: expected {accepted}")
+    out_of_range = check_range("rho" if mode == "rho" else "series_ohm", rho)
+    if out_of_range:
+        what = "a series resistance ratio rho" if mode == "rho" else "a series resistance"
+        raise MoveFileError(f"{where} = {value!r}: {what} must lie in {out_of_range}")
     return mode, rho
 
 
@@ -415,6 +457,17 @@ def _positive(value: Any, dimension: str, where: str) -> float:
     si = _quantity(value, dimension, where)
     if not si > 0:
         raise MoveFileError(f"{where} = {value!r}: must be greater than zero")
+    return si
+
+
+def _ranged(value: Any, dimension: str, where: str, key: str) -> float:
+    """A positive quantity that must also lie in the engine's :data:`~motorsel.core.engine.VALID_RANGES`."""
+    si = _positive(value, dimension, where)
+    accepted = check_range(key, si)
+    if accepted:
+        raise MoveFileError(
+            f"{where} = {value!r}: {si:g} in SI is outside the supported range {accepted} (a unit error?)"
+        )
     return si
 
 

@@ -141,6 +141,30 @@ REASON_ARRAYS: dict[int, tuple[str, str]] = {
 limit), both SI, to build messages such as "supply voltage 61.2 V > 48 V"."""
 
 
+VALID_RANGES: dict[str, tuple[float, float, str]] = {
+    "load_inertia": (1e-20, 1e9, "kg*m^2"),
+    "distance": (1e-12, 1e12, "rad"),
+    "move_time": (1e-12, 1e9, "s"),
+    "ratio": (1e-3, 1e6, ""),
+    "rho": (0.0, 1e6, ""),
+    "series_ohm": (0.0, 1e9, "ohm"),
+    "ambient": (1.0, 1000.0, "K"),
+}
+"""The input range the engine is verified for (closed intervals, SI; every corner of it evaluates the bundled
+catalogue without overflow, NaN or a floating-point warning).  It is many orders of magnitude wider than any
+real drive: a value outside it is a typing or unit error.  ``ratio`` bounds the free-gear range and any fixed
+ratio, ``rho`` a series resistance ratio, ``series_ohm`` an absolute series resistance."""
+
+
+def check_range(name: str, value: float) -> str | None:
+    """``None`` if ``value`` lies in :data:`VALID_RANGES` ``[name]``, else the accepted range as text."""
+    lo, hi, unit = VALID_RANGES[name]
+    if lo <= value <= hi:
+        return None
+    u = f" {unit}" if unit else ""
+    return f"{lo:g}{u} .. {hi:g}{u}"
+
+
 @dataclass(frozen=True)
 class MoveSpec:
     """One move and the drive's limits, all SI.
@@ -210,6 +234,21 @@ class MoveSpec:
         positive("series_value", self.series_value, allow_zero=True)
         positive("dwell", self.dwell, allow_zero=True)
         positive("ambient", self.ambient)
+        for name, key in (
+            ("load_inertia", "load_inertia"),
+            ("distance", "distance"),
+            ("move_time", "move_time"),
+            ("ratio_min", "ratio"),
+            ("ratio_max", "ratio"),
+            ("ambient", "ambient"),
+        ):
+            accepted = check_range(key, float(getattr(self, name)))
+            if accepted:
+                raise ValueError(f"MoveSpec.{name} = {getattr(self, name)!r}: outside the valid range {accepted}")
+        if self.series_resistance in ("rho", "ohm"):
+            accepted = check_range("rho" if self.series_resistance == "rho" else "series_ohm", float(self.series_value))
+            if accepted:
+                raise ValueError(f"MoveSpec.series_value = {self.series_value!r}: outside the valid range {accepted}")
         if self.ratio_min > self.ratio_max:
             raise ValueError(f"MoveSpec.ratio_min = {self.ratio_min!r} > ratio_max = {self.ratio_max!r}")
         bad = [k for k in self.kinds if k not in COUPLINGS]
@@ -315,8 +354,10 @@ __all__ = [
     "SERIES_MODES",
     "SPEED",
     "THERMAL",
+    "VALID_RANGES",
     "VOLTAGE",
     "EngineResult",
     "MoveSpec",
+    "check_range",
     "evaluate",
 ]
