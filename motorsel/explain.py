@@ -357,7 +357,7 @@ def _original_row(db: str | None, vendor: str, part_number: str) -> dict[str, An
     from motorsel.catalog.browse import show_row
     from motorsel.catalog.db import open_engine
 
-    engine = open_engine(db, bootstrap=True)
+    engine = open_engine(db, bootstrap=True, create=False)
     try:
         row = show_row(engine, vendor, part_number)
     except CatalogError:

@@ -402,7 +402,7 @@ def load_catalog(db: str | None = None, *, progress: bool = False) -> CatalogArr
     from motorsel.catalog import load as catalog_load
     from motorsel.catalog.db import open_engine
 
-    engine = open_engine(db, bootstrap=True, progress=progress)
+    engine = open_engine(db, bootstrap=True, progress=progress, create=False)
     try:
         return catalog_load.load_catalog(engine)
     finally:

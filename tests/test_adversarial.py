@@ -181,3 +181,87 @@ def test_explain_extreme_ratio_is_finite(tmp_path: Path) -> None:
         text = json.dumps(ex.to_json_dict(), allow_nan=True)
         assert "NaN" not in text
         assert math.isclose(ex.candidate["gear_ratio"], g)
+
+
+# ---- --db: rank/explain must read a catalogue, never create or migrate one -----------------------------
+
+
+def test_db_in_missing_directory_is_refused_and_not_created(tmp_path: Path) -> None:
+    """It created the directories and an empty database, then ranked "0 candidates"."""
+    f = _write(tmp_path, BASE)
+    db = tmp_path / "no" / "such" / "x.db"
+    url = f"sqlite:///{db}"
+    for cmd in (("rank", str(f)), ("explain", "maxon", "148867", str(f))):
+        res = _run(*cmd, "--db", url)
+        assert _error(res) == (
+            f"error: database {url}: file {db} does not exist (no directory {db.parent}); "
+            f"create and fill it with `motorsel db seed --db {url}`"
+        )
+        assert res.exit_code == 3
+    assert not (tmp_path / "no").exists()
+
+
+def test_db_file_missing(tmp_path: Path) -> None:
+    f = _write(tmp_path, BASE)
+    db = tmp_path / "typo.sqlite"
+    res = _run("rank", str(f), "--db", f"sqlite:///{db}")
+    assert _error(res) == (
+        f"error: database sqlite:///{db}: file {db} does not exist; "
+        f"create and fill it with `motorsel db seed --db sqlite:///{db}`"
+    )
+    assert not db.exists()
+
+
+def test_db_foreign_sqlite_is_refused_and_left_untouched(tmp_path: Path) -> None:
+    """It wrote motorsel's schema (alembic_version, motors, ...) into the other program's file."""
+    import sqlite3
+
+    f = _write(tmp_path, BASE)
+    db = tmp_path / "other.sqlite"
+    with sqlite3.connect(db) as c:
+        c.execute("create table invoices (x int)")
+    res = _run("rank", str(f), "--db", f"sqlite:///{db}")
+    assert _error(res) == (
+        f"error: database sqlite:///{db} is not a motorsel catalogue: it has other tables (invoices); "
+        "point --db at a motorsel database (`motorsel db seed --db URL` creates one)"
+    )
+    with sqlite3.connect(db) as c:
+        assert [r[0] for r in c.execute("select name from sqlite_master")] == ["invoices"]
+
+
+def test_db_empty_file(tmp_path: Path) -> None:
+    f = _write(tmp_path, BASE)
+    db = tmp_path / "empty.sqlite"
+    db.write_bytes(b"")
+    res = _run("rank", str(f), "--db", f"sqlite:///{db}")
+    assert _error(res) == (
+        f"error: database sqlite:///{db} is not a motorsel catalogue: it is empty; "
+        f"create and fill it with `motorsel db seed --db sqlite:///{db}`"
+    )
+    assert db.read_bytes() == b""
+
+
+def test_db_missing_driver(tmp_path: Path) -> None:
+    """ModuleNotFoundError: No module named 'MySQLdb' was a traceback."""
+    pytest.importorskip("sqlalchemy.dialects.mysql")
+    f = _write(tmp_path, BASE)
+    res = _run("rank", str(f), "--db", "mysql://x@localhost/db")
+    assert _error(res) == (
+        "error: database mysql://x@localhost/db: its driver is not installed (No module named 'MySQLdb'); "
+        "motorsel supports sqlite:///path/to/motorsel.sqlite and postgresql+psycopg://user@host:5432/dbname"
+    )
+
+
+def test_db_unreachable_postgres_one_line(tmp_path: Path) -> None:
+    f = _write(tmp_path, BASE)
+    url = "postgresql+psycopg://postgres@127.0.0.1:1/nope"
+    line = _error(_run("rank", str(f), "--db", url))
+    assert line.startswith(f"error: cannot open database {url}: connection failed: ")
+    assert "Connection refused" in line
+
+
+def test_db_bundled_still_ranks(tmp_path: Path, bundled_db_url: str) -> None:  # noqa: F811
+    f = _write(tmp_path, BASE)
+    res = _run("rank", str(f), "--db", bundled_db_url, "--json", "--top", "1")
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["evaluated"] > 80_000

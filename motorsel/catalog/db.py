@@ -81,13 +81,20 @@ def _is_sqlite(url: str) -> bool:
     return url.split(":", 1)[0].split("+", 1)[0] == "sqlite"
 
 
-def make_engine(url: str) -> Engine:
+def make_engine(url: str, *, create_dirs: bool = True) -> Engine:
     """Create a SQLAlchemy engine for ``url`` (SQLite: WAL, busy timeout, foreign keys, IMMEDIATE writes).
+
+    Parameters
+    ----------
+    url
+        A SQLAlchemy URL.
+    create_dirs
+        Create the directory of a SQLite file that does not exist yet.
 
     Raises
     ------
     DatabaseError
-        If ``url`` is not a usable SQLAlchemy URL.
+        If ``url`` is not a usable SQLAlchemy URL, or its database driver is not installed.
     """
     from sqlalchemy import create_engine, event
     from sqlalchemy.exc import ArgumentError, NoSuchModuleError
@@ -97,7 +104,12 @@ def make_engine(url: str) -> Engine:
             from sqlalchemy.engine import make_url
 
             parsed = make_url(url)
-            if parsed.database and parsed.database != ":memory:" and not parsed.database.startswith("file:"):
+            if (
+                create_dirs
+                and parsed.database
+                and parsed.database != ":memory:"
+                and not parsed.database.startswith("file:")
+            ):
                 Path(parsed.database).expanduser().parent.mkdir(parents=True, exist_ok=True)
             engine = create_engine(url, connect_args={"timeout": SQLITE_BUSY_TIMEOUT_S})
         else:
@@ -106,6 +118,11 @@ def make_engine(url: str) -> Engine:
         raise DatabaseError(
             f"not a usable database URL: {url!r} ({exc}); expected e.g. sqlite:///path/to/motorsel.sqlite "
             "or postgresql+psycopg://user@host:5432/dbname"
+        ) from None
+    except ImportError as exc:  # the dialect exists but its driver (e.g. MySQLdb) is not installed
+        raise DatabaseError(
+            f"database {display_url(url)}: its driver is not installed ({exc}); motorsel supports "
+            "sqlite:///path/to/motorsel.sqlite and postgresql+psycopg://user@host:5432/dbname"
         ) from None
     except OSError as exc:
         raise DatabaseError(f"cannot create the directory for database {display_url(url)}: {exc}") from None
@@ -198,7 +215,8 @@ def current_revision(engine: Engine) -> str | None:
         with engine.connect() as conn:
             return MigrationContext.configure(conn).get_current_revision()
     except DBAPIError as exc:
-        raise DatabaseError(f"cannot open database {display_url(str(engine.url))}: {exc.orig}") from None
+        detail = " ".join(str(exc.orig).split())  # one line (psycopg's messages span several)
+        raise DatabaseError(f"cannot open database {display_url(str(engine.url))}: {detail}") from None
 
 
 def upgrade(engine: Engine, revision: str = "head") -> None:
@@ -256,11 +274,17 @@ def _revision_known(rev: str) -> bool:
         return False
 
 
-def open_engine(db: str | None = None, *, bootstrap: bool = True, progress: bool = True) -> Engine:
+def open_engine(
+    db: str | None = None, *, bootstrap: bool = True, progress: bool = True, create: bool = True
+) -> Engine:
     """Open the catalogue database, ready to use.
 
     Resolves the URL (see :func:`resolve_url`), creates and migrates a brand-new database, refuses one at
     an older revision, and on first use of an empty *default* database imports the bundled catalogues.
+    With ``create=False`` (the readers: ``rank``, ``explain``) a database chosen with ``--db`` or
+    ``$MOTORSEL_DB`` is only read: a SQLite file that does not exist, or a database without motorsel's
+    schema (another program's file, a fresh server database), is refused instead of being created or
+    migrated (the default database is still created and seeded on first use).
 
     Parameters
     ----------
@@ -270,14 +294,60 @@ def open_engine(db: str | None = None, *, bootstrap: bool = True, progress: bool
         Import the bundled catalogues into an empty default database.
     progress
         Show a progress bar on stderr while bootstrapping.
+    create
+        Create and migrate a database that has no motorsel schema yet (always for the default database).
     """
     target = resolve_url(db)
-    engine = make_engine(target.url)
-    ensure_schema(engine)
+    if create or target.is_default:
+        engine = make_engine(target.url)
+        ensure_schema(engine)
+    else:
+        engine = _open_existing(target)
     if bootstrap and target.is_default:
         from motorsel.catalog.bootstrap import bootstrap_if_empty
 
         bootstrap_if_empty(engine, progress=progress)
+    return engine
+
+
+def _open_existing(target: DbTarget) -> Engine:
+    """An engine on a database that must already hold motorsel's schema (see :func:`open_engine`)."""
+    from sqlalchemy import inspect
+    from sqlalchemy.exc import DBAPIError
+
+    hint = f"create and fill it with `motorsel db seed --db {target.display}`"
+    if _is_sqlite(target.url):
+        from sqlalchemy.engine import make_url
+
+        path = make_url(target.url).database
+        if path and path != ":memory:" and not path.startswith("file:") and not Path(path).expanduser().is_file():
+            where = Path(path).expanduser()
+            why = "does not exist" if where.parent.is_dir() else f"does not exist (no directory {where.parent})"
+            raise DatabaseError(f"database {target.display}: file {where} {why}; {hint}")
+        if path and Path(path).expanduser().is_file() and Path(path).expanduser().stat().st_size == 0:
+            raise DatabaseError(f"database {target.display} is not a motorsel catalogue: it is empty; {hint}")
+    engine = make_engine(target.url, create_dirs=False)
+    try:
+        current = current_revision(engine)
+        if current is None:
+            try:
+                with engine.connect() as conn:
+                    tables = sorted(inspect(conn).get_table_names())
+            except DBAPIError as exc:
+                raise DatabaseError(f"cannot open database {target.display}: {exc.orig}") from None
+            more = ", ..." if len(tables) > 5 else ""
+            if tables:
+                what = f"has other tables ({', '.join(tables[:5])}{more})"
+                hint = "point --db at a motorsel database (`motorsel db seed --db URL` creates one)"
+            else:
+                what = "is empty"
+            raise DatabaseError(f"database {target.display} is not a motorsel catalogue: it {what}; {hint}")
+        head = head_revision()
+        if current != head:
+            ensure_schema(engine)  # raises the "run `motorsel db upgrade`" message
+    except BaseException:
+        engine.dispose()
+        raise
     return engine
 
 
