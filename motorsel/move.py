@@ -157,12 +157,23 @@ def load_move(path: str | Path) -> MoveRequest:
     """
     name = str(path)
     p = Path(path)
+    if p.is_dir():
+        raise MoveFileError(f"{name}: is a directory, not a move file (give the path of a .toml file)")
     if not p.is_file():
         raise MoveFileError(f"move file not found: {name}")
     try:
-        text = p.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise MoveFileError(f"{name}: cannot read the move file: {exc}") from None
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise MoveFileError(f"{name}: cannot read the move file: {exc.strerror or exc}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        column = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise MoveFileError(
+            f"{name} line {line}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at column {column}); "
+            "save the move file as UTF-8"
+        ) from None
     return parse_move_text(text, source=name)
 
 

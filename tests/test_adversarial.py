@@ -265,3 +265,24 @@ def test_db_bundled_still_ranks(tmp_path: Path, bundled_db_url: str) -> None:  #
     res = _run("rank", str(f), "--db", bundled_db_url, "--json", "--top", "1")
     assert res.exit_code == 0, res.output
     assert json.loads(res.stdout)["evaluated"] > 80_000
+
+
+# ---- file and lookup messages ---------------------------------------------------------------------------
+
+
+def test_directory_as_move_file(tmp_path: Path, small: None) -> None:
+    """It said "move file not found" for a path that exists."""
+    d = tmp_path / "moves.toml"
+    d.mkdir()
+    assert (
+        _error(_run("rank", str(d))) == f"error: {d}: is a directory, not a move file (give the path of a .toml file)"
+    )
+
+
+def test_latin1_move_file_names_line_and_column(tmp_path: Path, small: None) -> None:
+    f = tmp_path / "latin1.toml"
+    f.write_bytes(BASE.replace('"90 deg"', '"90 \xb0"').encode("latin-1"))
+    assert _error(_run("rank", str(f))) == (
+        f"error: {f} line 3: not UTF-8 text (byte 0xb0 at column 16); save the move file as UTF-8"
+    )
+
