@@ -5,7 +5,7 @@ Pure (numpy only).  All values SI; ``nan`` means "not given by the datasheet" (n
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,6 +42,11 @@ class MotorArrays:
     mass: F  # kg
     price: F  # in the catalogue's currency
     flagged: B  # failed a consistency check (left out of rankings unless asked for)
+    thermal_time_constant_winding: F = field(default=None)  # type: ignore[assignment]  # s; None -> all nan
+
+    def __post_init__(self) -> None:
+        if self.thermal_time_constant_winding is None:
+            object.__setattr__(self, "thermal_time_constant_winding", np.full(len(self), np.nan))
 
     def __len__(self) -> int:
         return int(self.id.shape[0])
