@@ -46,6 +46,7 @@ MOTOR_FIELDS: tuple[Field, ...] = (
     _f("thermal_resistance_winding_housing", "thermal_resistance", "K/W", "thermal resistance winding-housing"),
     _f("thermal_resistance_housing_ambient", "thermal_resistance", "K/W", "thermal resistance housing-ambient"),
     _f("max_winding_temperature", "temperature", "K", "maximum winding temperature (stored in kelvin)"),
+    _f("thermal_time_constant_winding", "time", "s", "thermal time constant of the winding"),
     _f("mass", "mass", "kg", "motor mass"),
     _f("price", "dimensionless", "", "unit price (currency in price_currency)"),
     _f("price_currency", "text", "", "ISO currency of price"),

@@ -30,6 +30,7 @@ _MOTOR_FLOAT = (
     "thermal_resistance_winding_housing",
     "thermal_resistance_housing_ambient",
     "max_winding_temperature",
+    "thermal_time_constant_winding",
     "mechanical_time_constant",
     "mass",
     "price",

@@ -53,6 +53,9 @@ class ImportBatch(Base):
     n_rejected: Mapped[int] = mapped_column(Integer)
     n_pairs: Mapped[int] = mapped_column(Integer)  # compatibility pairs written (compatibility files)
     summary: Mapped[dict[str, Any]] = mapped_column(JSON)  # free-form details (unresolved keys, ...)
+    # motorsel.catalog.store.IMPORT_FORMAT_VERSION of the importer that wrote the batch (revision 0002);
+    # NULL for batches written before 0002 (importer version 1)
+    import_format_version: Mapped[int | None] = mapped_column(Integer)
 
 
 class Motor(Base):
@@ -82,6 +85,7 @@ class Motor(Base):
     thermal_resistance_winding_housing: Mapped[float | None] = mapped_column(Float)
     thermal_resistance_housing_ambient: Mapped[float | None] = mapped_column(Float)
     max_winding_temperature: Mapped[float | None] = mapped_column(Float)
+    thermal_time_constant_winding: Mapped[float | None] = mapped_column(Float)  # revision 0002
     mass: Mapped[float | None] = mapped_column(Float)
     price: Mapped[float | None] = mapped_column(Float)
     price_currency: Mapped[str | None] = mapped_column(String(10))

@@ -48,7 +48,7 @@ POSITIVE = {
         "nominal_voltage", "no_load_speed", "stall_torque", "rotor_inertia", "terminal_resistance",
         "torque_constant", "stall_current", "max_speed", "mechanical_time_constant", "terminal_inductance",
         "thermal_resistance_winding_housing", "thermal_resistance_housing_ambient", "max_winding_temperature",
-        "mass", "speed_constant", "speed_torque_gradient",
+        "thermal_time_constant_winding", "mass", "speed_constant", "speed_torque_gradient",
     },
     "gearhead": {"ratio", "inertia", "mass", "stages", "max_intermittent_torque", "max_continuous_torque"},
 }  # fmt: skip

@@ -2,7 +2,10 @@
 
 * Every file becomes an ``import_batches`` row (file name, SHA-256, profile, time, row counts).
 * Motors and gearheads are upserted on vendor + part number.  A file whose SHA-256 was already imported with
-  the same profile changes nothing (status ``"unchanged"``, no batch row).
+  the same profile by this importer version (:data:`IMPORT_FORMAT_VERSION`, or a newer one) changes nothing
+  (status ``"unchanged"``, no batch row).  A batch written by an older importer (a smaller version; NULL =
+  the batches written before schema revision 0002) does not count: the file is stored again, so that fields
+  the older importer did not read (the winding's thermal time constant) reach the rows.
 * Rows keep the batch id and line that last wrote them, the row key, the names of derived fields, and per
   field the original text, unit and column (``sources``).
 * A second source for the same vendor + part number is merged field by field: a printed value replaces
@@ -34,6 +37,11 @@ if TYPE_CHECKING:
 SLEEP_HOOK_ENV = "MOTORSEL_TEST_STORE_SLEEP"
 
 Status = Literal["imported", "updated", "unchanged", "dry-run"]
+
+#: Version of the importer (profiles + parser + store) that a batch records in ``import_batches``.
+#: Raise it whenever an unchanged file would now be stored differently (a new field, a changed profile).
+#: 1 = before schema revision 0002 (stored as NULL); 2 = thermal_time_constant_winding.
+IMPORT_FORMAT_VERSION = 2
 
 
 @dataclass
@@ -131,7 +139,11 @@ def store_in_transaction(
     )
     seen = conn.execute(
         select(ImportBatch.id)
-        .where(ImportBatch.sha256 == parsed.sha256, ImportBatch.profile == parsed.profile)
+        .where(
+            ImportBatch.sha256 == parsed.sha256,
+            ImportBatch.profile == parsed.profile,
+            ImportBatch.import_format_version >= IMPORT_FORMAT_VERSION,
+        )
         .limit(1)
     ).scalar()
     if seen is not None:
@@ -180,6 +192,7 @@ def _insert_batch(conn: Connection, parsed: ParsedFile) -> int:
             n_rejected=len(parsed.rejected),
             n_pairs=0,
             summary={},
+            import_format_version=IMPORT_FORMAT_VERSION,
         )
     )
     return int(res.inserted_primary_key[0])
