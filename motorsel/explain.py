@@ -729,6 +729,7 @@ _LIMIT_ROWS = (
     (eng.SPEED, "peak motor speed", "peak_speed", "speed_limit"),
     (eng.GEARHEAD_TORQUE, "gearhead peak torque", "peak_torque", "torque_limit"),
     (eng.THERMAL, "average motor dissipation", "motor_dissipation_avg", "dissipation_limit"),
+    (eng.WINDING, "winding temperature rise in a move", "winding_temperature_rise", "winding_rise_limit"),
 )
 
 

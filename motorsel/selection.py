@@ -109,6 +109,7 @@ _LIMIT_WORDS: dict[int, tuple[str, str, float]] = {
     eng.SPEED: ("peak speed", "rpm", 60.0 / (2.0 * math.pi)),
     eng.GEARHEAD_TORQUE: ("gearhead peak torque", "N·m", 1.0),
     eng.THERMAL: ("average motor dissipation", "W", 1.0),
+    eng.WINDING: ("winding temperature rise", "K", 1.0),
 }
 _BITS: tuple[int, ...] = tuple(sorted(eng.REASON_TEXT))
 

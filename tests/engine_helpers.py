@@ -34,6 +34,7 @@ MOTOR_FLOATS = (
     "thermal_resistance_winding_housing",
     "thermal_resistance_housing_ambient",
     "max_winding_temperature",
+    "thermal_time_constant_winding",
     "mechanical_time_constant",
     "mass",
     "price",
@@ -58,6 +59,7 @@ def maxon(
     weight_g: float,
     price_chf: float,
     nominal_a: float,
+    tau_w_s: float,
 ) -> dict[str, Any]:
     """One maxon row, in the CSV's units, as SI motor fields."""
     return {
@@ -79,25 +81,75 @@ def maxon(
         "mass": weight_g * 1e-3,
         "price": price_chf,
         "nominal_current": nominal_a,
+        "thermal_time_constant_winding": tau_w_s,
     }
 
 
 # Columns: part, name, V, no-load rpm, stall mNm, stall A, ohm, mNm/A, g cm^2, max rpm, Rth ha, Rth wh,
-# max winding degC, weight g, etracker price CHF, nominal current A -- as printed in maxon_web_2019_ekrimsk.csv.
+# max winding degC, weight g, etracker price CHF, nominal current A, thermal time constant winding s --
+# as printed in maxon_web_2019_ekrimsk.csv.
 RE40_24V = maxon(
-    "148867", "RE 40 150 W 24 V", 24, 7580, 2420, 80.2, 0.299, 30.2, 142, 12000, 4.65, 1.93, 155, 480, 382.5, 6
+    "148867", "RE 40 150 W 24 V", 24, 7580, 2420, 80.2, 0.299, 30.2, 142, 12000, 4.65, 1.93, 155, 480, 382.5, 6, 42.8
 )
 RE40_48V = maxon(
-    "148877", "RE 40 150 W 48 V", 48, 7590, 2560, 42.4, 1.13, 60.3, 137, 12000, 4.65, 1.93, 155, 480, 382.5, 3.17
+    "148877", "RE 40 150 W 48 V", 48, 7590, 2560, 42.4, 1.13, 60.3, 137, 12000, 4.65, 1.93, 155, 480, 382.5, 3.17, 41.5
 )
 EC90_30V = maxon(
-    "597974", "EC 90 flat 600 W 30 V", 30, 2080, 14600, 107, 0.28, 136, 5100, 5000, 0.867, 0.848, 125, 980, 240.7, 10.5
+    "597974",
+    "EC 90 flat 600 W 30 V",
+    30,
+    2080,
+    14600,
+    107,
+    0.28,
+    136,
+    5100,
+    5000,
+    0.867,
+    0.848,
+    125,
+    980,
+    240.7,
+    10.5,
+    26.6,
 )
 EC90_24V = maxon(
-    "607942", "EC 90 flat 220 W 24 V", 24, 3170, 7910, 111, 0.216, 71.2, 2870, 5000, 1.37, 1.13, 125, 620, 193.7, 9.44
+    "607942",
+    "EC 90 flat 220 W 24 V",
+    24,
+    3170,
+    7910,
+    111,
+    0.216,
+    71.2,
+    2870,
+    5000,
+    1.37,
+    1.13,
+    125,
+    620,
+    193.7,
+    9.44,
+    21.3,
 )
 EC90_60V = maxon(
-    "580047", "EC 90 flat 160 W 60 V", 60, 2600, 6410, 29.6, 2.03, 217, 3170, 5000, 1.95, 3.62, 125, 630, 183.9, 2.1
+    "580047",
+    "EC 90 flat 160 W 60 V",
+    60,
+    2600,
+    6410,
+    29.6,
+    2.03,
+    217,
+    3170,
+    5000,
+    1.95,
+    3.62,
+    125,
+    630,
+    183.9,
+    2.1,
+    66.9,
 )
 MAXON_ROWS = (RE40_24V, RE40_48V, EC90_30V, EC90_24V, EC90_60V)
 
@@ -137,6 +189,8 @@ def random_catalog(n_motors: int, pairs_per_motor: int, seed: int = 0, complete:
     at random so that the ``unchecked`` paths are exercised.
     """
     rng = np.random.default_rng(seed)
+    # drawn from a stream of its own so that adding it left every other synthetic value unchanged
+    tau_w = np.random.default_rng(seed + 7919).uniform(5.0, 120.0, n_motors)
     v = rng.choice([6.0, 12.0, 24.0, 36.0, 48.0], n_motors)
     r = np.exp(rng.uniform(np.log(0.05), np.log(50.0), n_motors))
     kt = np.exp(rng.uniform(np.log(2e-3), np.log(0.3), n_motors))
@@ -159,6 +213,7 @@ def random_catalog(n_motors: int, pairs_per_motor: int, seed: int = 0, complete:
             "mass": rng.uniform(0.01, 3.0),
             "price": rng.uniform(20.0, 800.0),
         }
+        row["thermal_time_constant_winding"] = tau_w[i]
         if not complete and rng.random() < 0.3:
             row.pop(rng.choice(["max_speed", "thermal_resistance_housing_ambient", "max_winding_temperature"]))
         motors.append(row)

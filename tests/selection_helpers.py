@@ -21,16 +21,16 @@ GCM2 = 1e-7  # kg m^2 per g cm^2
 
 # vendor, part, name, kind, V_n [V], N0 [rpm], stall torque [mNm], R [ohm], inertia [gcm2], k_t [mNm/A],
 # stall current [A], max speed [rpm], nominal torque [mNm], nominal current [A], Rth wh, Rth ha [K/W],
-# T max winding [degC], T_m [ms], mass [g], price, flagged
+# T max winding [degC], T_m [ms], mass [g], price, flagged, thermal time constant winding [s]
 _MOTORS = [
     ("maxon", "597974", "EC 90 flat Ø90 mm, brushless, 600 W", "bldc", 30, 2080, 14600, 0.28, 5100, 136, 107,
-     5000, 1560, 10.5, 0.848, 0.867, 125, 7.72, 980, 218.82, False),
+     5000, 1560, 10.5, 0.848, 0.867, 125, 7.72, 980, 218.82, False, 26.6),
     ("maxon", "148867", "RE 40 Ø40 mm, Graphite Brushes, 150 Watt", "dc", 24, 7580, 2420, 0.299, 142, 30.2, 80.2,
-     12000, 177, 6, 1.93, 4.65, 155, 4.67, 480, 347.73, False),
+     12000, 177, 6, 1.93, 4.65, 155, 4.67, 480, 347.73, False, 42.8),
     ("maxon", "110045", "A-max 16 Ø16 mm, Precious Metal Brushes CLL, 2 Watt", "dc", 12, 12300, 4.77, 23.1, 0.849,
-     9.17, 0.52, 19000, 2.17, 0.243, 5.5, 29.8, 85, 23.3, 21, 39.18, False),
+     9.17, 0.52, 19000, 2.17, 0.243, 5.5, 29.8, 85, 23.3, 21, 39.18, False, 3.46),
     ("=HYPERLINK(\"x\")", "@SUM(1+1)", "-cmd|' /C calc'!A0", "dc", 12, 12300, 4.77, 23.1, 0.849,
-     9.17, 0.52, 19000, 2.17, 0.243, 5.5, 29.8, 85, 23.3, 21, float("nan"), True),
+     9.17, 0.52, 19000, 2.17, 0.243, 5.5, 29.8, 85, 23.3, 21, float("nan"), True, 3.46),
 ]  # fmt: skip
 
 # gearhead part, kind, ratio, inertia [kg m^2], efficiency, max intermittent torque [N m], max cont. [N m], mass [kg]
@@ -70,6 +70,7 @@ def small_catalog() -> CatalogArrays:
         mass=f(18, 1e-3),
         price=f(19),
         flagged=np.asarray(rows[20], dtype=bool),
+        thermal_time_constant_winding=f(21),
     )
     g = list(zip(*_GEARHEADS, strict=True))
     n = len(_GEARHEADS)

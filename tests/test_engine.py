@@ -37,7 +37,7 @@ FLOAT_FIELDS = [
     for f in EngineResult.__dataclass_fields__
     if f not in ("motor_index", "pair_index", "coupling", "feasible", "reasons", "unchecked", "order")
 ]
-LIMITS = ("voltage_limit", "current_limit", "speed_limit", "torque_limit", "dissipation_limit")
+LIMITS = ("voltage_limit", "current_limit", "speed_limit", "torque_limit", "dissipation_limit", "winding_rise_limit")
 CATALOG_DATA = ("mass", "price")
 
 PAIRS = (

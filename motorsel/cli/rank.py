@@ -212,6 +212,7 @@ _UNCHECKED_SHORT = {
     "SPEED": "speed",
     "GEARHEAD_TORQUE": "gear torque",
     "THERMAL": "heat",
+    "WINDING": "winding",
     "GEARHEAD_INERTIA": "J gear=0",
 }
 

@@ -116,6 +116,7 @@ GEARHEAD_TORQUE = 1 << 5
 THERMAL = 1 << 6
 NO_SERIES_RESISTANCE = 1 << 7
 GEARHEAD_INERTIA = 1 << 8  # only ever an ``unchecked`` bit: the input inertia was not given, zero was used
+WINDING = 1 << 9
 
 REASON_TEXT: dict[int, str] = {
     BAD_DATA: "non-physical catalogue data (stall torque, no-load speed, inertia, resistance, voltage or ratio)",
@@ -127,6 +128,7 @@ REASON_TEXT: dict[int, str] = {
     THERMAL: "average dissipation above the motor's thermal limit",
     NO_SERIES_RESISTANCE: "no series resistance makes it feasible",
     GEARHEAD_INERTIA: "gearhead input inertia (not given: taken as zero, the paper's assumption)",
+    WINDING: "winding temperature during the move above its maximum",
 }
 """Generic label of each reason bit (also used for the ``unchecked`` bits)."""
 
@@ -136,6 +138,7 @@ REASON_ARRAYS: dict[int, tuple[str, str]] = {
     SPEED: ("peak_speed", "speed_limit"),
     GEARHEAD_TORQUE: ("peak_torque", "torque_limit"),
     THERMAL: ("motor_dissipation_avg", "dissipation_limit"),
+    WINDING: ("winding_temperature_rise", "winding_rise_limit"),
 }
 """For each limit bit: (name of the ``EngineResult`` array holding the value, name of the one holding the
 limit), both SI, to build messages such as "supply voltage 61.2 V > 48 V"."""
@@ -315,6 +318,8 @@ class EngineResult:
     dissipation_limit: F  # [W] (T_max - T_amb) / (R_wh + R_ha) (inf without dwell or if unknown)
     mass: F  # [kg] motor (+ gearhead); nan if unknown
     price: F  # motor price (nan if unknown, and for gearhead candidates)
+    winding_temperature_rise: F  # [K] peak winding temperature above ambient at the end of a move (see WINDING)
+    winding_rise_limit: F  # [K] T_max - T_amb (inf if the datasheet lacks tau_w, R_wh or T_max)
 
     def __len__(self) -> int:
         return int(self.motor_index.shape[0])

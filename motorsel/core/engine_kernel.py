@@ -23,6 +23,7 @@ from motorsel.core.engine import (
     SPEED,
     THERMAL,
     VOLTAGE,
+    WINDING,
     EngineResult,
     MoveSpec,
 )
@@ -61,6 +62,10 @@ class _Params:
     max_speed: FloatArray  # inf if unknown
     max_torque: FloatArray  # inf if unknown or not a gearhead
     dissipation_limit: FloatArray  # inf without dwell or if unknown
+    winding_rth: FloatArray  # R_th winding-housing [K/W] (0 where the winding check is unchecked)
+    winding_rth_total: FloatArray  # R_th winding-housing + housing-ambient [K/W] (0 where unchecked / no dwell)
+    winding_tau: FloatArray  # thermal time constant of the winding [s] (1 where unchecked)
+    winding_limit: FloatArray  # T_max - T_amb [K] (inf where unchecked)
     rho_input: FloatArray  # rho from MoveSpec ("rho" / "ohm"), 0 for "none" / "auto"
 
     def take(self, sl: slice | np.ndarray) -> _Params:
@@ -194,7 +199,15 @@ def _block(
     # by c = V_n^2 / (R_m Q_mo N_m_inf), which makes input_power_peak = voltage * peak_current exactly.
     c = p.nominal_voltage * p.nominal_voltage / (p.resistance * q0 * n0) * p_l
     duty = 1.0 if move.dwell is None else ts_move / (ts_move + move.dwell)
-    dissipation = psi_iav * c / onep * duty
+    p_move = psi_iav * c / onep  # motor dissipation while the move lasts
+    dissipation = p_move * duty
+    # Winding temperature (first-order winding on its housing, time constant tau_w): during one move it
+    # rises by P_move R_wh (1 - e^{-T_s/tau_w}) from where it starts -- the ambient for a single move, the
+    # cycle's mean T_amb + P_avg (R_wh + R_ha) with a [duty] (then by the excess P_move - P_avg).
+    x = -np.expm1(-ts_move / p.winding_tau)
+    winding_rise = (p_move - dissipation) * p.winding_rth * x + dissipation * p.winding_rth_total
+    if move.dwell is None:
+        winding_rise = p_move * p.winding_rth * x
 
     # shortest move at the voltage limit with this ratio (Eq. 52)
     n_l = k_max * onep * n0 / ratio
@@ -211,6 +224,7 @@ def _block(
         (SPEED, peak_speed, p.max_speed),
         (GEARHEAD_TORQUE, peak_torque, p.max_torque),
         (THERMAL, dissipation, p.dissipation_limit),
+        (WINDING, winding_rise, p.winding_limit),
     ):
         finite = np.isfinite(limit)
         if not np.any(finite):
@@ -244,6 +258,7 @@ def _block(
         "input_power_peak": psi_ir * c,
         "input_power_avg": psi_iav * c,
         "motor_dissipation_avg": dissipation,
+        "winding_temperature_rise": winding_rise,
         "min_move_time": min_time,
         "margin": margin,
         "required_rated_power": k2 * p_m,
@@ -277,6 +292,7 @@ _FLOAT_OUTPUTS = (
     "input_power_peak",
     "input_power_avg",
     "motor_dissipation_avg",
+    "winding_temperature_rise",
     "min_move_time",
     "margin",
     "required_rated_power",
@@ -416,6 +432,17 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
     else:
         diss_limit = np.full(n, np.inf)
 
+    # single-move winding check: needs the winding's time constant, R_wh and T_max (and R_ha with a dwell)
+    tau_w = motor(m.thermal_time_constant_winding)
+    r_wh = motor(m.thermal_resistance_winding_housing)
+    r_ha = motor(m.thermal_resistance_housing_ambient)
+    t_max_w = motor(m.max_winding_temperature)
+    winding_known = _positive(tau_w) & _positive(r_wh) & np.isfinite(t_max_w)
+    if move.dwell is not None:
+        winding_known &= _positive(r_ha)
+    unchecked |= np.where(winding_known, np.uint32(0), np.uint32(WINDING))
+    winding_limit = np.where(winding_known, t_max_w - move.ambient, np.inf)
+
     r_clean = clean(r_m)
     if move.series_resistance == "rho":
         rho_in = np.full(n, float(move.series_value))
@@ -435,6 +462,10 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
         max_speed=np.where(speed_known, max_speed, np.inf),
         max_torque=np.where(is_gh & torque_known, max_torque, np.inf),
         dissipation_limit=diss_limit,
+        winding_rth=np.where(winding_known, r_wh, 0.0),
+        winding_rth_total=np.where(winding_known & (move.dwell is not None), r_wh + r_ha, 0.0),
+        winding_tau=np.where(winding_known, tau_w, 1.0),
+        winding_limit=winding_limit,
         rho_input=rho_in,
     )
 
@@ -488,6 +519,7 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
         speed_limit=np.where(valid, params.max_speed, np.inf),
         torque_limit=np.where(valid, params.max_torque, np.inf),
         dissipation_limit=np.where(valid, diss_limit, np.inf),
+        winding_rise_limit=np.where(valid, winding_limit, np.inf),
         mass=mass,
         price=price,
         **out,
