@@ -54,7 +54,13 @@ feasible candidate can carry ``unchecked`` bits, which a caller must show next t
   which is ``(1 - eta)`` of it);
 * with ``dwell``: the motor's average dissipation over the cycle ``P_iav T_s / ((1 + rho)(T_s + dwell))`` vs
   ``(T_max_winding - T_ambient) / (R_th,wh + R_th,ha)`` (steady state; the winding resistance's rise with
-  temperature is ignored).
+  temperature is ignored); where the datasheet gives no max winding temperature (the MGDB rows), the
+  continuous rating ``I_n^2 R_m`` instead (i.e. RMS current <= nominal current);
+* always (bit ``WINDING``), the winding temperature during one move: a first-order winding with the
+  datasheet's thermal time constant ``tau_w`` rises by ``P_move R_th,wh (1 - exp(-T_s / tau_w))`` -- from
+  the ambient for a single move, from the cycle's mean ``T_amb + P_avg (R_th,wh + R_th,ha)`` (by the excess
+  ``P_move - P_avg``) with a ``dwell`` -- vs ``T_max_winding - T_ambient``.  It is what stops a small motor
+  overdriven far above its nominal voltage for one short move; unchecked without ``tau_w``.
 
 Input powers are electrical (``U i``).  The paper's ``P_io = 4 P_m`` holds for an ideal motor, whose data
 satisfy ``V_n^2 = R_m Q_mo N_m_inf``; real datasheets satisfy it only to their rounding (0.3 % for the
