@@ -1,9 +1,16 @@
-"""First use: fill an empty default database with the bundled catalogues.
+"""First use: fill an empty default database with the bundled catalogues; refresh them after an upgrade.
 
 The files and their profiles are listed, in import order, in ``catalogs/bundled.toml`` (shipped in the
 wheel as ``motorsel/_data/catalogs``).  All files go in ONE transaction, taken with the write lock before
 the emptiness check, so two first uses at once import the catalogue once, and a killed bootstrap leaves
 the database empty (the next use starts again).
+
+Refresh: when the newest batch of a bundled file was written by an older importer
+(``import_batches.import_format_version`` below :data:`motorsel.catalog.store.IMPORT_FORMAT_VERSION`, or
+NULL: before schema revision 0002), the default database re-imports the bundled files on its next use
+(:func:`bootstrap_default`), in one transaction with the same double check under the write lock.  So after
+``motorsel db upgrade`` the default database picks up the fields the new importer reads (the winding's
+thermal time constant).  Databases chosen with ``--db`` are refreshed with ``motorsel db seed``.
 """
 
 from __future__ import annotations
@@ -55,7 +62,37 @@ def is_empty(conn: Connection) -> bool:
     return conn.execute(select(func.count()).select_from(ImportBatch)).scalar_one() == 0
 
 
-def import_bundled(conn: Connection, *, progress: bool = True) -> list[StoreResult]:
+def stale_bundled_files(conn: Connection) -> list[str]:
+    """Names of the bundled files whose newest batch in the database was written by an older importer.
+
+    A bundled file never imported is not listed (an empty database is :func:`is_empty`'s case; a file the
+    user removed stays removed).
+    """
+    from sqlalchemy import func, or_, select
+
+    from motorsel.catalog.models import ImportBatch
+    from motorsel.catalog.store import IMPORT_FORMAT_VERSION
+
+    names = sorted({path.name for path, _ in bundled_files()})
+    newest = (
+        select(func.max(ImportBatch.id).label("id"))
+        .where(ImportBatch.file_name.in_(names))
+        .group_by(ImportBatch.file_name)
+        .subquery()
+    )
+    version = ImportBatch.import_format_version
+    rows = conn.execute(
+        select(ImportBatch.file_name)
+        .where(ImportBatch.id.in_(select(newest.c.id)))
+        .where(or_(version.is_(None), version < IMPORT_FORMAT_VERSION))
+        .order_by(ImportBatch.file_name)
+    )
+    return [r[0] for r in rows]
+
+
+def import_bundled(
+    conn: Connection, *, progress: bool = True, label: str = "importing the bundled catalogues"
+) -> list[StoreResult]:
     """Parse and store every bundled catalogue file using ``conn`` (inside the caller's transaction)."""
     from motorsel.catalog.parse import parse_file
     from motorsel.catalog.store import store_in_transaction
@@ -71,7 +108,7 @@ def import_bundled(conn: Connection, *, progress: bool = True) -> list[StoreResu
     from motorsel.cli._common import err_console
 
     with Progress(
-        TextColumn("[bold]importing the bundled catalogues[/]"),
+        TextColumn(f"[bold]{label}[/]"),
         BarColumn(),
         MofNCompleteColumn(),
         TextColumn("{task.description}"),
@@ -99,3 +136,20 @@ def bootstrap_if_empty(engine: Engine, *, progress: bool = True) -> list[StoreRe
         if not is_empty(conn):  # another process bootstrapped meanwhile
             return []
         return import_bundled(conn, progress=progress)
+
+
+def bootstrap_default(engine: Engine, *, progress: bool = True) -> list[StoreResult]:
+    """The default database's first use and refresh: import the bundled catalogues when it is empty or
+    when an older importer wrote them (:func:`stale_bundled_files`); returns what was stored (``[]``: nothing).
+    """
+    from motorsel.catalog.db import write_transaction
+
+    with engine.connect() as conn:
+        if not is_empty(conn) and not stale_bundled_files(conn):
+            return []
+    with write_transaction(engine) as conn:  # check again under the write lock: another process may have done it
+        if is_empty(conn):
+            return import_bundled(conn, progress=progress)
+        if not stale_bundled_files(conn):
+            return []
+        return import_bundled(conn, progress=progress, label="refreshing the bundled catalogues (new importer)")

@@ -280,7 +280,8 @@ def open_engine(
     """Open the catalogue database, ready to use.
 
     Resolves the URL (see :func:`resolve_url`), creates and migrates a brand-new database, refuses one at
-    an older revision, and on first use of an empty *default* database imports the bundled catalogues.
+    an older revision, and on first use of an empty *default* database imports the bundled catalogues (and
+    imports them again when an older importer wrote them, e.g. after ``motorsel db upgrade`` to 0002).
     With ``create=False`` (the readers: ``rank``, ``explain``) a database chosen with ``--db`` or
     ``$MOTORSEL_DB`` is only read: a SQLite file that does not exist, or a database without motorsel's
     schema (another program's file, a fresh server database), is refused instead of being created or
@@ -304,9 +305,9 @@ def open_engine(
     else:
         engine = _open_existing(target)
     if bootstrap and target.is_default:
-        from motorsel.catalog.bootstrap import bootstrap_if_empty
+        from motorsel.catalog.bootstrap import bootstrap_default
 
-        bootstrap_if_empty(engine, progress=progress)
+        bootstrap_default(engine, progress=progress)
     return engine
 
 
