@@ -39,6 +39,7 @@ def installed(tmp_path_factory) -> Path:
     names = set(zipfile.ZipFile(wheel).namelist())
     assert "motorsel/_data/migrations/env.py" in names
     assert "motorsel/_data/migrations/versions/0001_initial.py" in names
+    assert "motorsel/_data/migrations/versions/0002_thermal_time_constant.py" in names
     assert "motorsel/_data/catalogs/bundled.toml" in names
     assert "motorsel/_data/catalogs/mgdb_maxon_compatibility.csv" in names
     site = root / "site"
@@ -79,7 +80,7 @@ def test_installed_wheel_upgrades_a_database_and_bootstraps_the_catalogue(instal
     url = f"sqlite:///{tmp_path / 'explicit.sqlite'}"
     res = _run(installed, tmp_path, "-m", "motorsel", "db", "upgrade", "--db", url)
     assert res.returncode == 0, res.stderr
-    assert res.stdout == f"{url}: upgraded from empty to 0001\n"
+    assert res.stdout == f"{url}: upgraded from empty to 0002\n"
     res = _run(installed, tmp_path, "-m", "motorsel", "catalog", "stats", "--json")  # default db: bootstrap
     assert res.returncode == 0, res.stderr
     stats = json.loads(res.stdout)
