@@ -12,7 +12,9 @@ installed wheel) and run from code; no ``alembic.ini`` is needed.
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -197,8 +199,23 @@ def alembic_config(connection: Connection | None = None, url: str | None = None)
     return cfg
 
 
+@functools.cache
 def head_revision() -> str:
-    """The newest schema revision this motorsel knows."""
+    """The newest schema revision this motorsel knows.
+
+    Read from the ``revision`` / ``down_revision`` lines of the version scripts (the one revision no other
+    script builds on), so that opening a database does not import Alembic (about 0.2 s); Alembic's own
+    answer is used when the scripts do not form one simple chain.
+    """
+    revisions: dict[str, str | None] = {}
+    pattern = re.compile(r'^(down_)?revision\s*(?::[^=]*)?=\s*(?:"([^"]*)"|\'([^\']*)\'|None)', re.M)
+    for script in sorted((migrations_dir() / "versions").glob("*.py")):
+        found = {bool(m.group(1)): (m.group(2) or m.group(3)) for m in pattern.finditer(script.read_text("utf-8"))}
+        if found.get(False):
+            revisions[found[False]] = found.get(True)
+    heads = set(revisions) - {down for down in revisions.values() if down}
+    if len(heads) == 1:
+        return heads.pop()
     from alembic.script import ScriptDirectory
 
     head = ScriptDirectory.from_config(alembic_config()).get_current_head()
@@ -274,9 +291,7 @@ def _revision_known(rev: str) -> bool:
         return False
 
 
-def open_engine(
-    db: str | None = None, *, bootstrap: bool = True, progress: bool = True, create: bool = True
-) -> Engine:
+def open_engine(db: str | None = None, *, bootstrap: bool = True, progress: bool = True, create: bool = True) -> Engine:
     """Open the catalogue database, ready to use.
 
     Resolves the URL (see :func:`resolve_url`), creates and migrates a brand-new database, refuses one at
