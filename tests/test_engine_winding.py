@@ -104,3 +104,21 @@ def test_missing_time_constant_is_unchecked_not_passed() -> None:
     assert res.unchecked[0] & WINDING
     assert not res.reasons[0] & WINDING
     assert res.winding_rise_limit[0] == math.inf
+
+
+def test_overdrive_without_thermal_data_is_rejected_but_within_rating_only_unchecked() -> None:
+    from motorsel.core.engine import OVERDRIVE
+
+    row = {k: v for k, v in RE40.items() if k != "thermal_time_constant_winding"}
+    cat = make_catalog([row, RE40])
+    # 24 V motor on a 200 V supply, a move that needs k = 1.45 (within its max speed): only the motor whose
+    # winding can be checked may be ranked
+    fast = evaluate(MoveSpec(1e-2, 2.0, 0.05, kinds=("gear",), voltage_max=200.0), cat)
+    assert (fast.voltage_fraction > 1).all()
+    assert fast.reasons[0] & OVERDRIVE and not fast.reasons[1] & OVERDRIVE
+    assert fast.order.tolist() == [1]
+    # the same motors within their nominal voltage: no OVERDRIVE, the missing data only unchecked
+    slow = evaluate(MoveSpec(1.2e-4, 2.0, 0.1, kinds=("gear",), voltage_max=200.0), cat)
+    assert (slow.voltage_fraction < 1).all()
+    assert not (slow.reasons & OVERDRIVE).any()
+    assert slow.unchecked[0] & WINDING and sorted(slow.order.tolist()) == [0, 1]

@@ -86,5 +86,9 @@ def test_direct_drive_table(bundled_catalog: CatalogArrays) -> None:  # noqa: F8
     c = r.candidates
     assert {x["coupling"] for x in c} == {"direct"}
     assert all(x["gear_ratio"] == 1.0 for x in c)
-    assert all(x["eta"] < 0.01 and x["fit"] > 1.5 for x in c)
-    assert all(x["P_m"] > x["P_l"] for x in c)
+    assert all(x["eta"] < 0.05 and x["fit"] > 1.0 for x in c)
+    assert sorted(x["fit"] for x in c)[len(c) // 2] > 1.5  # giving up the gear costs most of them dearly
+    assert all(x["P_m"] > 3 * x["P_l"] for x in c)
+    assert {x["vendor"] for x in c} <= {"Allied Motion", "T-MOTOR"}  # torque and gimbal motors
+    assert all(x["voltage_fraction"] <= 1.0 for x in c)  # within their nominal voltage (no thermal data to go beyond)
+    assert r.move.dwell == pytest.approx(0.35)

@@ -60,7 +60,11 @@ feasible candidate can carry ``unchecked`` bits, which a caller must show next t
   datasheet's thermal time constant ``tau_w`` rises by ``P_move R_th,wh (1 - exp(-T_s / tau_w))`` -- from
   the ambient for a single move, from the cycle's mean ``T_amb + P_avg (R_th,wh + R_th,ha)`` (by the excess
   ``P_move - P_avg``) with a ``dwell`` -- vs ``T_max_winding - T_ambient``.  It is what stops a small motor
-  overdriven far above its nominal voltage for one short move; unchecked without ``tau_w``.
+  overdriven far above its nominal voltage for one short move; unchecked without ``tau_w``;
+* a motor driven above its nominal voltage (``k > 1``, allowed once ``voltage_max`` is given) whose winding
+  check cannot be made (bit ``OVERDRIVE``): nothing in the datasheet vouches for it there, so it is
+  rejected rather than ranked on an unchecked limit.  At or below its nominal voltage a motor stays within
+  its own rating and only carries the ``unchecked`` bit.
 
 Input powers are electrical (``U i``).  The paper's ``P_io = 4 P_m`` holds for an ideal motor, whose data
 satisfy ``V_n^2 = R_m Q_mo N_m_inf``; real datasheets satisfy it only to their rounding (0.3 % for the
@@ -123,6 +127,7 @@ THERMAL = 1 << 6
 NO_SERIES_RESISTANCE = 1 << 7
 GEARHEAD_INERTIA = 1 << 8  # only ever an ``unchecked`` bit: the input inertia was not given, zero was used
 WINDING = 1 << 9
+OVERDRIVE = 1 << 10  # above nominal voltage (k > 1) where the winding check cannot be made
 
 REASON_TEXT: dict[int, str] = {
     BAD_DATA: "non-physical catalogue data (stall torque, no-load speed, inertia, resistance, voltage or ratio)",
@@ -135,6 +140,7 @@ REASON_TEXT: dict[int, str] = {
     NO_SERIES_RESISTANCE: "no series resistance makes it feasible",
     GEARHEAD_INERTIA: "gearhead input inertia (not given: taken as zero, the paper's assumption)",
     WINDING: "winding temperature during the move above its maximum",
+    OVERDRIVE: "above its nominal voltage with no thermal data to check the winding",
 }
 """Generic label of each reason bit (also used for the ``unchecked`` bits)."""
 

@@ -20,6 +20,7 @@ from motorsel.core.engine import (
     GEARHEAD_INERTIA,
     GEARHEAD_TORQUE,
     NO_SERIES_RESISTANCE,
+    OVERDRIVE,
     SPEED,
     THERMAL,
     VOLTAGE,
@@ -482,6 +483,8 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
         extra |= np.where(no_rho, np.uint32(NO_SERIES_RESISTANCE), np.uint32(0))
 
     reasons = out.pop("reasons") | extra
+    overdriven = out["voltage_fraction"] > 1.0 + LIMIT_RTOL
+    reasons |= np.where(overdriven & ~winding_known, np.uint32(OVERDRIVE), np.uint32(0))
     reasons |= np.where(valid, np.uint32(0), np.uint32(BAD_DATA))
     flagged = np.asarray(m.flagged, dtype=bool)[mi] if n_m else np.zeros(n, dtype=bool)
     if not move.include_flagged:
