@@ -225,12 +225,20 @@ def head_revision() -> str:
 
 def current_revision(engine: Engine) -> str | None:
     """The database's schema revision, or None for a database motorsel never migrated."""
-    from alembic.runtime.migration import MigrationContext
+    from sqlalchemy import inspect, text
     from sqlalchemy.exc import DBAPIError
 
+    # Alembic's own table, read directly: importing Alembic for it would cost ~0.2 s on every command.
     try:
         with engine.connect() as conn:
-            return MigrationContext.configure(conn).get_current_revision()
+            if not inspect(conn).has_table("alembic_version"):
+                return None
+            rows = [r[0] for r in conn.execute(text("SELECT version_num FROM alembic_version"))]
+            if len(rows) > 1:  # several heads: let Alembic say what it makes of them
+                from alembic.runtime.migration import MigrationContext
+
+                return MigrationContext.configure(conn).get_current_revision()
+            return rows[0] if rows else None
     except DBAPIError as exc:
         detail = " ".join(str(exc.orig).split())  # one line (psycopg's messages span several)
         raise DatabaseError(f"cannot open database {display_url(str(engine.url))}: {detail}") from None
