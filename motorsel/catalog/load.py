@@ -6,6 +6,7 @@ pairs as two integer columns, then the pair arrays are built by numpy indexing (
 
 from __future__ import annotations
 
+import dataclasses
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -16,27 +17,14 @@ if TYPE_CHECKING:
     from sqlalchemy.engine import Engine
 
 _MOTOR_TEXT = ("vendor", "part_number", "name", "kind")
-_MOTOR_FLOAT = (
-    "nominal_voltage",
-    "no_load_speed",
-    "stall_torque",
-    "rotor_inertia",
-    "terminal_resistance",
-    "torque_constant",
-    "stall_current",
-    "max_speed",
-    "nominal_torque",
-    "nominal_current",
-    "thermal_resistance_winding_housing",
-    "thermal_resistance_housing_ambient",
-    "max_winding_temperature",
-    "thermal_time_constant_winding",
-    "mechanical_time_constant",
-    "mass",
-    "price",
-)
 _GH_TEXT = ("vendor", "part_number", "kind")
-_GH_FLOAT = ("ratio", "inertia", "efficiency", "max_intermittent_torque", "max_continuous_torque", "mass")
+# The float columns read are exactly the arrays' float fields (one list to keep, not two).
+_MOTOR_FLOAT = tuple(
+    f.name for f in dataclasses.fields(MotorArrays) if f.name not in ("id", *_MOTOR_TEXT, "flagged")
+)
+_GH_FLOAT = tuple(
+    f.name for f in dataclasses.fields(GearheadPairArrays) if f.name not in ("motor_index", "gearhead_id", *_GH_TEXT)
+)
 
 
 def _floats(rows: list[tuple], start: int, n: int) -> list[np.ndarray]:
