@@ -261,7 +261,11 @@ def test_limits_each_set_their_reason() -> None:
     for ambient in (400.0, 313.15):
         at = evaluate(MoveSpec(1.2e-4, math.pi / 2, 0.06, current_max=8.0, dwell=0.01, ambient=ambient), CAT)
         i_cont = np.minimum(m.nominal_current[mi], i_th) * np.sqrt(np.maximum(t_max - ambient, 0) / (t_max - 298.15))
-        np.testing.assert_allclose(at.dissipation_limit, i_cont**2 * r25, rtol=1e-13)
+        # ... at the winding resistance the move was solved at (warm: between R_25 and R(T_max)), so that the
+        # check is I_rms <= I_cont whatever that resistance
+        r_move = at.ratings.winding_resistance
+        assert np.all(r_move >= r25) and np.all(r_move <= r25 * (1.0 + 0.00393 * (t_max - 298.15)) * (1 + 1e-12))
+        np.testing.assert_allclose(at.dissipation_limit, i_cont**2 * r_move, rtol=1e-13)
     assert np.any(res.dissipation_limit == 0.0)  # the 125 degC windings: no room left at 400 K
     small = evaluate(MoveSpec(1.2e-3, 20.0, 0.06), CAT)
     gh = small.pair_index >= 0
@@ -344,13 +348,18 @@ def test_thermal_limit_falls_back_to_the_nominal_current() -> None:
     i_n, r_m = row["nominal_current"], row["terminal_resistance"]
     res = evaluate(MoveSpec(1e-4, 1.0, 0.05, kinds=("direct", "gear"), dwell=0.05), cat)
     assert not np.any(res.unchecked & THERMAL)
-    np.testing.assert_allclose(res.dissipation_limit, i_n**2 * r_m, rtol=1e-15)
-    i_rms = np.sqrt(res.motor_dissipation_avg / r_m)
+    # at the warm winding the move was solved at (R(T) of its own cycle, at most 155 degC without a max
+    # winding temperature): the limit is I_n^2 R, the check still I_rms <= I_n
+    r_w = res.ratings.winding_resistance
+    assert np.all(r_w > r_m) and np.all(r_w <= r_m * (1.0 + 0.00393 * 130.0) * (1 + 1e-12))
+    np.testing.assert_allclose(res.dissipation_limit, i_n**2 * r_w, rtol=1e-15)
+    i_rms = np.sqrt(res.motor_dissipation_avg / r_w)
     assert np.array_equal((res.reasons & THERMAL) != 0, i_rms > i_n * (1 + 1e-9))
     hot = evaluate(MoveSpec(1e-4, 40.0, 0.05, kinds=("gear",), voltage_max=200.0, dwell=0.0), cat)
-    assert np.all(hot.reasons & THERMAL) and np.all(np.sqrt(hot.motor_dissipation_avg / r_m) > i_n)
+    r_h = hot.ratings.winding_resistance
+    assert np.all(hot.reasons & THERMAL) and np.all(np.sqrt(hot.motor_dissipation_avg / r_h) > i_n)
     # at another ambient the printed rating cannot be derated without a max winding temperature: said so
     assert not np.any(res.unchecked & AMBIENT_DERATING)
     warm = evaluate(MoveSpec(1e-4, 1.0, 0.05, kinds=("direct", "gear"), dwell=0.05, ambient=313.15), cat)
     assert np.all(warm.unchecked & AMBIENT_DERATING)
-    np.testing.assert_allclose(warm.dissipation_limit, i_n**2 * r_m, rtol=1e-15)
+    np.testing.assert_allclose(warm.dissipation_limit, i_n**2 * warm.ratings.winding_resistance, rtol=1e-15)

@@ -20,6 +20,7 @@ from engine_helpers import MAXON_ROWS, make_catalog
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from motorsel.core import ratings, thermal
 from motorsel.core.engine import COUPLINGS, OBJECTIVES, EngineResult, MoveSpec, evaluate
 
 RTOL = 1e-6
@@ -91,10 +92,14 @@ def simulate(
 def check_candidate(res: EngineResult, j: int, move: MoveSpec, cat) -> None:
     m = cat.motors
     mi = int(res.motor_index[j])
-    v_n, n0, q0, r_m = (
+    v_n, n0, q0, r_25 = (
         float(a[mi]) for a in (m.nominal_voltage, m.no_load_speed, m.stall_torque, m.terminal_resistance)
     )
-    k_e, k_t = v_n / n0, q0 * r_m / v_n
+    k_e, k_t = v_n / n0, q0 * r_25 / v_n  # the datasheet's constants
+    # the winding resistance the engine says it solved the move at: R_25 for a single move, warmer with a dwell
+    r_m = float(res.ratings.winding_resistance[j])
+    if move.dwell is None and move.winding_temperature is None:
+        assert r_m == r_25
     i_m = float(m.rotor_inertia[mi])
     if res.pair_index[j] >= 0:
         i_m += float(cat.pairs.inertia[res.pair_index[j]])
@@ -113,6 +118,18 @@ def check_candidate(res: EngineResult, j: int, move: MoveSpec, cat) -> None:
     assert g * k_t * sim.peak_current * load_share == pytest.approx(res.peak_torque[j], rel=RTOL)
     duty = 1.0 if move.dwell is None else move.move_time / (move.move_time + move.dwell)
     assert sim.motor_energy / move.move_time * duty == pytest.approx(res.motor_dissipation_avg[j], rel=RTOL)
+    if move.dwell is not None and move.winding_temperature is None:
+        # warm: the ODE's own heat at that resistance, I^2 R(T) over the cycle through R_th,wh + R_th,ha, heats
+        # the winding to the temperature whose resistance it is (to the iteration's tolerance), or beyond the
+        # max winding temperature where the engine stops at it
+        rth = float(m.thermal_resistance_winding_housing[mi]) + float(m.thermal_resistance_housing_ambient[mi])
+        t_solved = thermal.T_REF + (r_m / r_25 - 1.0) / thermal.ALPHA_CU
+        t_heat = move.ambient + sim.motor_energy / (move.move_time + move.dwell) * rth
+        t_max = float(m.max_winding_temperature[mi])
+        if t_solved < t_max - 1e-9:
+            assert abs(t_heat - t_solved) < 2.0 * ratings.WINDING_XTOL, (t_heat, t_solved)
+        else:
+            assert t_heat >= t_max - 2.0 * ratings.WINDING_XTOL
     check_min_move_time(res, j, move, cat, (r_tot, r_m, k_e, k_t, inertia, g))
 
 
@@ -123,8 +140,11 @@ def check_min_move_time(res: EngineResult, j: int, move: MoveSpec, cat, motor: t
     r_tot, r_m, k_e, k_t, inertia, g = motor
     t_min = float(res.min_move_time[j])
     assert 0.0 < t_min <= move.move_time * (1.0 + 1e-9) or not res.feasible[j]
+    # the same setup: ratio, rho and the winding at the temperature the move in T_s was solved at
+    t_w = thermal.T_REF + (r_m / float(cat.motors.terminal_resistance[res.motor_index[j]]) - 1.0) / thermal.ALPHA_CU
     fixed = dataclasses.replace(
-        move, move_time=t_min, ratio_min=g, ratio_max=g, series_resistance="rho", series_value=float(res.rho[j])
+        move, move_time=t_min, ratio_min=g, ratio_max=g, series_resistance="rho", series_value=float(res.rho[j]),
+        winding_temperature=t_w,
     )
     again = evaluate(fixed, cat)
     u = float(again.voltage[j])

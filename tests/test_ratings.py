@@ -37,24 +37,28 @@ MOVE = MoveSpec(1.2e-4, math.pi / 2, 0.06, kinds=("gear", "direct"), dwell=0.14,
 
 def test_rms_current_is_the_cycles_own() -> None:
     """``rms_current^2 (T + dwell) R = int i^2 R dt`` of the move as the loaded solver integrates it (no load, no
-    loss: the paper's move), at the engine's ratio and voltage."""
+    loss: the paper's move), at the engine's ratio and voltage and the warm winding resistance ``R`` it says it
+    solved the move at (the datasheet's ``k_t`` and ``k_e``: stall torque ``Q_25 R_25 / R``)."""
     cat = make_catalog(MOTORS)
     res = evaluate(MOVE, cat)
     rt = res.ratings
     assert rt is not None
     m = cat.motors
     mi = res.motor_index
-    r = m.terminal_resistance[mi]
+    r25 = m.terminal_resistance[mi]
+    r = rt.winding_resistance
+    assert np.all(r > 1.05 * r25)  # these cycles warm the winding by more than 13 K
     g = res.gear_ratio
     n = len(res)
-    motor = LinearMotor(m.stall_torque[mi], m.no_load_speed[mi], r, m.nominal_voltage[mi], m.rotor_inertia[mi], 0.0)
+    q = m.stall_torque[mi] * r25 / r
+    motor = LinearMotor(q, m.no_load_speed[mi], r, m.nominal_voltage[mi], m.rotor_inertia[mi], 0.0)
     z = np.zeros((1, n))
     chain = Chain(g[None, :], np.ones((1, n)), np.ones((1, n)), np.full((1, n), MOVE.load_inertia), z, z)
     bb = bangbang.solve(motor, chain, MOVE.distance, MOVE.move_time)
     np.testing.assert_allclose(bb.k * m.nominal_voltage[mi], res.voltage, rtol=1e-9)
     i_rms = np.sqrt(bb.copper_loss / r / (MOVE.move_time + MOVE.dwell))
     np.testing.assert_allclose(rt.rms_current, i_rms, rtol=1e-9)
-    kt = m.stall_torque[mi] * r / m.nominal_voltage[mi]
+    kt = m.stall_torque[mi] * r25 / m.nominal_voltage[mi]
     np.testing.assert_allclose(rt.rms_torque, kt * i_rms, rtol=1e-9)
 
 

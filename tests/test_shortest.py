@@ -25,15 +25,18 @@ PICK = MoveSpec(load_inertia=1.2e-4, distance=math.pi / 2, move_time=0.06, volta
 
 def test_feasibility_is_monotone_in_the_move_time(bundled_catalog) -> None:  # noqa: F811
     """Every limit's value falls as the move gets slower: on a grid of move times from 0.3x to 30x of each
-    candidate's min_move_time, a candidate is feasible exactly from min_move_time on."""
-    res = evaluate(PICK, bundled_catalog)
+    candidate's min_move_time, a candidate is feasible exactly from min_move_time on.  At a fixed winding
+    temperature: ``min_move_time`` is at the winding the move in ``T_s`` warms (each time of the grid would
+    warm it differently)."""
+    fixed = dataclasses.replace(PICK, winding_temperature=363.15)
+    res = evaluate(fixed, bundled_catalog)
     ok = (res.reasons & (BAD_DATA | FLAGGED)) == 0
     rng = np.random.default_rng(3)
     sample = rng.choice(np.flatnonzero(ok & (res.coupling != 0)), 400, replace=False)
     t_min = res.min_move_time[sample]
     times = np.geomspace(t_min.min() * 0.3, t_min.max() * 30.0, 40)
     for t in times:
-        r = evaluate(dataclasses.replace(PICK, move_time=float(t)), bundled_catalog)
+        r = evaluate(dataclasses.replace(fixed, move_time=float(t)), bundled_catalog)
         feasible = (r.reasons[sample] & MOVE_LIMIT_BITS) == 0
         expected = t >= t_min * (1.0 - 1e-9)
         mismatch = feasible != expected

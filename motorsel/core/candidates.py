@@ -54,13 +54,25 @@ class Built:
     no_load_current: FloatArray  # [A], nan unknown
     gear_efficiency: FloatArray  # catalogue gearhead efficiency, nan unknown; 1 for gear / direct
 
+    def take(self, idx: np.ndarray) -> Built:
+        """The candidates ``idx`` alone."""
+        return Built(**{k: (v.take(idx) if k == "params" else v[idx]) for k, v in self.__dict__.items()})
+
 
 def _positive(x: FloatArray) -> np.ndarray:
     return np.isfinite(x) & (x > 0.0)
 
 
-def build(move: MoveSpec, catalog: CatalogArrays) -> Built:
-    """Every candidate of ``catalog`` for ``move`` (see the module docstring)."""
+def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
+          subset: np.ndarray | None = None) -> Built:  # fmt: skip
+    """Every candidate of ``catalog`` for ``move`` (see the module docstring); with ``subset`` (indices into
+    that layout) those alone.
+
+    ``resistance_factor`` (one per candidate, default 1): the winding resistance the move is solved at over
+    ``R_25`` (a warm winding, :func:`motorsel.core.ratings.winding_factor`).  The candidate's motor is then
+    the datasheet's with ``R = f R_25`` and the stall torque ``k_t V_n / R`` (the same ``k_t``, ``k_e`` and
+    no-load speed), an absolute series resistance is that many ohms (``rho = R_e / R``), and the continuous
+    limit on the dissipation is ``I_cont^2 R`` (still ``I_rms <= I_cont``)."""
     m, pr = catalog.motors, catalog.pairs
     n_m, n_p = len(m), len(pr)
     mi_parts, pi_parts, code_parts = [], [], []
@@ -93,6 +105,10 @@ def build(move: MoveSpec, catalog: CatalogArrays) -> Built:
 
     q0, n0, i_rotor = motor(m.stall_torque), motor(m.no_load_speed), motor(m.rotor_inertia)
     r_m, v_n = motor(m.terminal_resistance), motor(m.nominal_voltage)
+    r_25 = r_m
+    if resistance_factor is not None:  # the warm winding: R = f R_25, the stall torque k_t V_n / R
+        f = np.asarray(resistance_factor, dtype=f64)
+        r_m, q0 = r_25 * f, q0 / f
     gh_inertia = pair(pr.inertia, 0.0)
     # A gearhead whose input inertia the datasheet does not give (most FAULHABER rows) is evaluated with
     # zero gear inertia -- the paper's assumption 2 -- and marked, instead of being thrown away.
@@ -135,16 +151,16 @@ def build(move: MoveSpec, catalog: CatalogArrays) -> Built:
     unchecked |= np.where(torque_known, np.uint32(0), np.uint32(GEARHEAD_TORQUE))
     unchecked |= np.where(gh_inertia_known, np.uint32(0), np.uint32(GEARHEAD_INERTIA))
     if move.dwell is not None:
-        # Allowed average dissipation at R_25: I_cont^2 R_25, I_cont the continuous current at the move's
+        # Allowed average dissipation at the move's winding resistance R: I_cont^2 R, I_cont the continuous current at the move's
         # ambient (the printed nominal current and the copper balance at the hot resistance R(T_max), derated;
         # the printed value alone where no max winding temperature is given): RMS current <= I_cont
         # (motorsel.core.ratings).
         i_cont = ratings.continuous_current(
-            motor(m.nominal_current), r_m, motor(m.thermal_resistance_winding_housing),
+            motor(m.nominal_current), r_25, motor(m.thermal_resistance_winding_housing),
             motor(m.thermal_resistance_housing_ambient), motor(m.max_winding_temperature), move.ambient,
         )  # fmt: skip
         thermal_known = np.isfinite(i_cont) & _positive(r_m)
-        diss_limit = np.where(thermal_known, ratings.dissipation_limit(i_cont, r_m), np.inf)
+        diss_limit = np.where(thermal_known, ratings.dissipation_limit(i_cont, r_m), np.inf)  # at the move's R
         unchecked |= np.where(thermal_known, np.uint32(0), np.uint32(THERMAL))
         if abs(move.ambient - ratings.RATED_AMBIENT) > 1e-9:  # the printed rating alone cannot be derated
             undereated = thermal_known & ~np.isfinite(motor(m.max_winding_temperature))
@@ -191,7 +207,7 @@ def build(move: MoveSpec, catalog: CatalogArrays) -> Built:
 
 
     flagged = np.asarray(m.flagged, dtype=bool)[mi] if n_m else np.zeros(n, dtype=bool)
-    return Built(
+    out = Built(
         motor_index=mi,
         pair_index=pi,
         coupling=code,
@@ -204,3 +220,4 @@ def build(move: MoveSpec, catalog: CatalogArrays) -> Built:
         no_load_current=motor(m.no_load_current),
         gear_efficiency=pair(pr.efficiency, 1.0),
     )
+    return out if subset is None else out.take(subset)

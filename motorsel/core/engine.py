@@ -113,10 +113,11 @@ import dataclasses
 import numpy as np
 from numpy.typing import ArrayLike
 
-from motorsel.core import ratings
+from motorsel.core import ratings, thermal
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.core.engine_kernel import evaluate_catalog
 from motorsel.core.engine_kernel import other_moves as _other_moves
+from motorsel.core.numerics import FloatArray
 from motorsel.core.spec import (
     AMBIENT_DERATING,
     BAD_DATA,
@@ -174,19 +175,80 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
         Arrays over all candidates built (see :class:`EngineResult` for the layout) and ``order``, the
         feasible candidates best first.
     """
+    res, _ = _warm(move, catalog)
+    return res
+
+
+def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, subset: np.ndarray | None = None,
+           light: bool = False) -> EngineResult:  # fmt: skip
+    """One evaluation with the winding at ``factor`` times ``R_25`` (None: cold), of the candidates ``subset``
+    (None: all), without ``min_move_time`` if ``light``."""
     if move.axis is not None or move.drive_mode == "servo" or move.profile != "optimal":
         from motorsel.core.engine_axis import evaluate_axis
 
         # the servo move and the prescribed profiles are the loaded engine's; without an axis on the paper's
         # lossless bare inertia
-        res = evaluate_axis(as_axis(move), catalog)
-    else:
-        res = evaluate_catalog(move, catalog)
-    return dataclasses.replace(res, ratings=_ratings(move, catalog, res))
+        return evaluate_axis(as_axis(move), catalog, factor, subset, light)
+    return evaluate_catalog(move, catalog, factor, subset, light)
 
 
-def _ratings(move: MoveSpec, catalog: CatalogArrays, res: EngineResult) -> ratings.Ratings:
-    """The datasheet ratings of every candidate of ``res`` (:mod:`motorsel.core.ratings`)."""
+def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatArray | None]:
+    """The evaluation at the warm winding and the resistance factor it was solved at (None: cold, ``R_25``).
+
+    With a dwell every candidate's move is solved again at ``R(T) / R_25`` of the temperature its own cycle
+    reaches (:func:`motorsel.core.ratings.winding_factor`) until no candidate's temperature moves more than
+    ``WINDING_XTOL``: a fixed point of temperature -> resistance -> move -> RMS current -> temperature, by
+    Wegstein's secant acceleration, each pass on the candidates still moving and without the shortest move
+    (``light``), then once in full.  With a fixed ``winding_temperature``, every candidate at it."""
+    fixed = move.winding_temperature
+    if fixed is not None:  # every candidate at that temperature
+        factor = np.asarray(thermal.resistance_at(1.0, fixed), dtype=np.float64)
+        res = _solve(move, catalog, factor)
+        return dataclasses.replace(res, ratings=_ratings(move, catalog, res, factor)), factor
+    if move.dwell is None:  # a single move: the datasheet's R_25
+        res = _solve(move, catalog, None)
+        return dataclasses.replace(res, ratings=_ratings(move, catalog, res, None)), None
+    from motorsel.core.candidates import build
+
+    mi = build(move, catalog).motor_index
+    r25, t_max = _motor_column(catalog, mi, "terminal_resistance"), _motor_column(catalog, mi, "max_winding_temperature")
+    rth = _motor_column(catalog, mi, "thermal_resistance_winding_housing") + _motor_column(
+        catalog, mi, "thermal_resistance_housing_ambient")
+    # from the hottest winding: a candidate whose cycle is at least that hot (most of those that fail on heat)
+    # is done at once (the clipped map's fixed point is unique: the currents depend little on R)
+    f = ratings.hottest_factor(rth, t_max)
+    res = _solve(move, catalog, f, light=True)
+    g = ratings.winding_factor(_ratings(move, catalog, res, f), r25, t_max)  # the resistance its heat gives
+    f_old, g_old = f.copy(), g.copy()
+    tol = thermal.ALPHA_CU * ratings.WINDING_XTOL
+    for step in range(ratings.WINDING_ITER):
+        act = np.flatnonzero(np.abs(g - f) > tol)
+        if act.size == 0:
+            break
+        fa, ga = f[act], g[act]
+        nxt = ga
+        if step:  # Wegstein: the fixed point of the secant through the last two steps
+            df = fa - f_old[act]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                q = (ga - g_old[act]) / df
+            q = np.where(np.isfinite(q) & (np.abs(df) > 1e-12), np.clip(q, -1.0, 0.75), 0.0)
+            nxt = fa + (ga - fa) / (1.0 - q)
+        f_old[act], g_old[act] = fa, ga
+        f[act] = nxt
+        sub = _solve(move, catalog, f, act, light=True)
+        g[act] = ratings.winding_factor(_ratings(move, catalog, sub, f[act]), r25[act], t_max[act])
+    res = _solve(move, catalog, f)
+    return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
+
+
+def _motor_column(catalog: CatalogArrays, motor_index: np.ndarray, name: str) -> FloatArray:
+    m = catalog.motors
+    return np.asarray(getattr(m, name), dtype=np.float64)[motor_index] if len(m) else np.zeros(len(motor_index))
+
+
+def _ratings(move: MoveSpec, catalog: CatalogArrays, res: EngineResult, factor: FloatArray | None) -> ratings.Ratings:
+    """The datasheet ratings of every candidate of ``res`` (:mod:`motorsel.core.ratings`), solved with the
+    winding at ``factor`` times ``R_25``."""
     m = catalog.motors
     mi = res.motor_index
 
@@ -203,9 +265,10 @@ def _ratings(move: MoveSpec, catalog: CatalogArrays, res: EngineResult) -> ratin
     valid = (res.reasons & BAD_DATA) == 0
     clt = res.axis.current_limited_time if res.axis is not None else None
     cmax = move.current_max if move.current_max is not None else None
+    r_move = None if factor is None else np.where(valid, r25 * factor, 1.0)
     return ratings.rate(res.motor_dissipation_avg, np.where(valid, r25, 1.0), np.where(valid, kt, 0.0),
                         res.peak_current, i_cont, rth, move.ambient, cmax, clt, valid,
-                        cycle=move.dwell is not None)  # fmt: skip
+                        cycle=move.dwell is not None, resistance_move=r_move)  # fmt: skip
 
 
 def as_axis(move: MoveSpec) -> MoveSpec:
@@ -239,7 +302,9 @@ def other_moves(
     longest : ndarray, shape (N, len(times))
         The longest distance [rad] covered in each time within every limit of ``move``.
     """
-    return _other_moves(move, catalog, np.atleast_1d(distances), np.atleast_1d(times))
+    res, factor = _warm(move, catalog)
+    _, t_out, d_out = _other_moves(move, catalog, np.atleast_1d(distances), np.atleast_1d(times), factor)
+    return res, t_out, d_out
 
 
 __all__ = [

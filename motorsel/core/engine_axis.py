@@ -88,11 +88,14 @@ def _load_torque(move: MoveSpec, s: Setup, ratio: FloatArray, f: LoadForces) -> 
     return stage_input_torque(t, ratio, s.gear_eff, s.gear_eff)
 
 
-def evaluate_axis(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
-    """:func:`motorsel.core.engine.evaluate` for a move with an ``axis`` (see the module docstring)."""
+def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
+                  subset: np.ndarray | None = None, light: bool = False) -> EngineResult:  # fmt: skip
+    """:func:`motorsel.core.engine.evaluate` for a move with an ``axis`` (see the module docstring); the winding
+    at ``resistance_factor`` times ``R_25``, the candidates ``subset`` alone (:func:`motorsel.core.candidates.
+    build`); ``light``: without ``min_move_time`` (``inf``), for the warm winding's iteration."""
     ax = move.axis
     assert ax is not None
-    built = build(move, catalog)
+    built = build(move, catalog, resistance_factor, subset)
     p, n = built.params, len(built.params)
     s = Setup(move, built)
     unchecked = built.unchecked.copy()
@@ -133,7 +136,7 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
     feasible = reasons == 0
     min_time = np.full(n, np.inf)
     fe = np.flatnonzero(feasible)
-    if fe.size:
+    if fe.size and not light:
         min_time[fe] = shortest(s, s.take(fe), ratio[fe])
 
     # the paper's reading: inertia ratio, psi's normalised by the load power
@@ -257,10 +260,12 @@ class SolvedMove:
     result: bangbang.BangBangResult
 
 
-def solved_moves(move: MoveSpec, catalog: CatalogArrays, ratio: FloatArray,
-                 rho: FloatArray | None = None) -> tuple[np.ndarray, dict[str, SolvedMove]]:  # fmt: skip
+def solved_moves(move: MoveSpec, catalog: CatalogArrays, ratio: FloatArray, rho: FloatArray | None = None,
+                 resistance_factor: FloatArray | None = None) -> tuple[np.ndarray, dict[str, SolvedMove]]:  # fmt: skip
     """The moves :func:`evaluate_axis` solves for ``catalog`` at the ratios (and series resistance ratios) it
-    chose (``EngineResult.gear_ratio``, ``EngineResult.rho``: one per candidate), solved again for drawing.
+    chose (``EngineResult.gear_ratio``, ``EngineResult.rho``: one per candidate) and the winding resistance it
+    solved them at (``resistance_factor``: ``Ratings.winding_resistance`` over ``R_25``), solved again for
+    drawing.
 
     Returns
     -------
@@ -270,7 +275,7 @@ def solved_moves(move: MoveSpec, catalog: CatalogArrays, ratio: FloatArray,
         Direction (``"up"`` / ``"down"``) -> :class:`SolvedMove` over ``valid``, in that order.
     """
     assert move.axis is not None
-    built = build(move, catalog)
+    built = build(move, catalog, resistance_factor)
     s = Setup(move, built, None if rho is None else np.asarray(rho, dtype=np.float64))
     ok = np.flatnonzero(built.valid)
     sub = s.take(ok)

@@ -314,18 +314,22 @@ def _positive(x: FloatArray) -> np.ndarray:
     return np.isfinite(x) & (x > 0.0)
 
 
-def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
-    """Implementation of :func:`motorsel.core.engine.evaluate`."""
-    return _evaluate(move, catalog)[0]
+def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
+                     subset: np.ndarray | None = None, light: bool = False) -> EngineResult:  # fmt: skip
+    """Implementation of :func:`motorsel.core.engine.evaluate` (the winding at ``resistance_factor`` times
+    ``R_25``, the candidates ``subset`` alone, see :func:`motorsel.core.candidates.build`; ``light``: without
+    ``min_move_time``)."""
+    return _evaluate(move, catalog, resistance_factor, subset, light)[0]
 
 
 def other_moves(
-    move: MoveSpec, catalog: CatalogArrays, distances: FloatArray, times: FloatArray
-) -> tuple[EngineResult, FloatArray, FloatArray]:
+    move: MoveSpec, catalog: CatalogArrays, distances: FloatArray, times: FloatArray,
+    resistance_factor: FloatArray | None = None,
+) -> tuple[EngineResult, FloatArray, FloatArray]:  # fmt: skip
     """Implementation of :func:`motorsel.core.engine.other_moves`."""
     if move.axis is not None:
         raise ValueError("other_moves: not available for a real axis (MoveSpec.axis) yet")
-    res, c = _evaluate(move, catalog)
+    res, c = _evaluate(move, catalog, resistance_factor)
     n = len(res)
     d = np.asarray(distances, dtype=np.float64)
     t = np.asarray(times, dtype=np.float64)
@@ -342,8 +346,9 @@ def other_moves(
     return res, t_out, d_out
 
 
-def _evaluate(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, Candidates]:
-    built = build(move, catalog)
+def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
+              subset: np.ndarray | None = None, light: bool = False) -> tuple[EngineResult, Candidates]:  # fmt: skip
+    built = build(move, catalog, resistance_factor, subset)
     mi, pi, code, valid = built.motor_index, built.pair_index, built.coupling, built.valid
     unchecked, params = built.unchecked, built.params
     n, rho_in = len(mi), params.rho_input
@@ -374,7 +379,7 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, Can
 
     # the shortest move within every limit, at the chosen ratio and rho
     ome = out.pop("ome")
-    ok = np.flatnonzero(valid)
+    ok = np.flatnonzero(valid) if not light else np.zeros(0, dtype=np.int64)
     min_time = np.zeros(n)
     for lo in range(0, ok.size, BLOCK):  # in cache-sized blocks, as the kernel
         blk = ok[lo : lo + BLOCK]

@@ -10,10 +10,13 @@ the *hot* resistance ``R(T_max)``, derated by the root of the temperature room l
 heat gives it, does not pass its max temperature in steady state, and the vendor's rating is not exceeded.
 :func:`rate` adds what a sizing report shows beside it (:class:`Ratings`).
 
-Assumed, and said so in ``docs/drives.md``: the cycle's currents are those of the move solved at ``R_25``
-(the winding temperature below is the steady mean of a current-driven loss ``I_rms^2 R(T)``; the move is not
-re-solved at the hot resistance, so the supply voltage a hot winding needs is not yet in the voltage check);
-RMS torque is the electromagnetic ``k_t I_rms``; with no dwell the cycle is the move(s) alone, repeated.
+The move itself is solved at the warm winding (:func:`winding_factor`, iterated by :func:`motorsel.core.engine.
+evaluate`): with a dwell, at the steady mean winding temperature its own cycle reaches (the current-driven
+fixed point below, the move re-solved at that resistance until the temperature changes by less than
+:data:`WINDING_XTOL`), or at a fixed ``MoveSpec.winding_temperature``.  Assumed, and said so in
+``docs/drives.md``: the resistance is the cycle's mean (its ripple over one cycle is not in the move); RMS
+torque is the electromagnetic ``k_t I_rms``; with no dwell the cycle is the move(s) alone, repeated, and
+(without a fixed temperature) solved at ``R_25``.
 
 Pure: numpy and :mod:`motorsel.core` only; SI (temperatures in kelvin).
 """
@@ -29,6 +32,18 @@ from motorsel.core.numerics import FloatArray
 
 RATED_AMBIENT = thermal.T_REF
 """[K] The ambient datasheets rate the nominal (max continuous) current at (25 degC)."""
+
+WINDING_XTOL = 0.01
+"""[K] The warm winding's iteration stops once no candidate's temperature moves more than this."""
+
+UNRATED_MAX_TEMPERATURE = 428.15
+"""[K] The hottest winding a move is solved at where the datasheet gives no max winding temperature (155 degC:
+insulation class F, the hottest max winding temperature of any row of the bundled catalogue).  Not a rating:
+such a candidate is checked against its printed 25 degC current ("not checked: ambient derating")."""
+
+WINDING_ITER = 8
+"""Most re-solves of the warm winding's iteration (it contracts fast: the currents of a move barely depend on
+the resistance, so 2-4 are usual)."""
 
 
 def continuous_current(nominal_current: FloatArray, resistance_25: FloatArray, rth_wh: FloatArray,
@@ -62,7 +77,8 @@ class Ratings:
     ``winding_temperature`` [K]: the steady mean winding temperature of the repeated cycle with the resistance
     following it (``inf``: thermal runaway, no steady state below the max temperature); ``resistance_hot``
     [ohm]: the winding resistance there; ``current_limited_time`` [s]: per move at a servo drive's current
-    limit (0 for the voltage drive)."""
+    limit (0 for the voltage drive); ``winding_resistance`` [ohm]: the winding resistance the move was solved
+    at (``R_25`` cold; after the warm iteration ``resistance_hot`` to its tolerance)."""
 
     rms_current: FloatArray
     rms_torque: FloatArray
@@ -72,20 +88,24 @@ class Ratings:
     winding_temperature: FloatArray
     resistance_hot: FloatArray
     current_limited_time: FloatArray
+    winding_resistance: FloatArray
 
 
 def rate(dissipation: FloatArray, resistance_25: FloatArray, torque_constant: FloatArray, peak_current: FloatArray,
          i_cont: FloatArray, rth_total: FloatArray, ambient: float, current_max: float | None,
-         current_limited_time: FloatArray | None, valid: np.ndarray, cycle: bool = True) -> Ratings:  # fmt: skip
-    """:class:`Ratings` from the engine's average motor dissipation at ``R_25`` over the cycle [W]
-    (``EngineResult.motor_dissipation_avg``), the motor's ``R_25``, ``k_t``, the peak current, the continuous
-    current at the ambient, ``R_th,wh + R_th,ha`` (NaN unknown) and the ambient [K].  Without a ``cycle`` (no
-    dwell: a single move, which the engines do not rate against the continuous current) the utilisation and the
-    winding temperature are 0 (not rated); the RMS current is that of the move."""
+         current_limited_time: FloatArray | None, valid: np.ndarray, cycle: bool = True,
+         resistance_move: FloatArray | None = None) -> Ratings:  # fmt: skip
+    """:class:`Ratings` from the engine's average motor dissipation over the cycle [W] at the winding resistance
+    the move was solved at (``EngineResult.motor_dissipation_avg``; ``resistance_move``, default ``R_25``), the
+    motor's ``R_25``, ``k_t``, the peak current, the continuous current at the ambient, ``R_th,wh + R_th,ha``
+    (NaN unknown) and the ambient [K].  Without a ``cycle`` (no dwell: a single move, which the engines do not
+    rate against the continuous current) the utilisation and the winding temperature are 0 (not rated); the
+    RMS current is that of the move."""
     n = dissipation.shape[0]
-    ok = valid & np.isfinite(dissipation) & (dissipation >= 0.0) & (resistance_25 > 0.0)
+    r_move = resistance_25 if resistance_move is None else resistance_move
+    ok = valid & np.isfinite(dissipation) & (dissipation >= 0.0) & (resistance_25 > 0.0) & (r_move > 0.0)
     r25 = np.where(ok, resistance_25, 1.0)
-    i_rms = np.where(ok, np.sqrt(np.where(ok, dissipation, 0.0) / r25), 0.0)
+    i_rms = np.where(ok, np.sqrt(np.where(ok, dissipation, 0.0) / np.where(ok, r_move, 1.0)), 0.0)
     known = ok & np.isfinite(i_cont) & (i_cont > 0.0) & cycle
     util = np.where(known, i_rms / np.where(known, i_cont, 1.0), 0.0)
     # the current-driven fixed point T - T_amb = I^2 R(T) R_th: R(T) = R_25 (1 + a (T - T_25)), closed form
@@ -109,7 +129,39 @@ def rate(dissipation: FloatArray, resistance_25: FloatArray, torque_constant: Fl
         winding_temperature=t_w,
         resistance_hot=r_hot,
         current_limited_time=np.where(valid, clt, 0.0),
+        winding_resistance=np.where(ok, r_move, 0.0),
     )
 
 
-__all__ = ["RATED_AMBIENT", "Ratings", "continuous_current", "dissipation_limit", "rate"]
+def hottest_factor(rth_total: FloatArray, max_temperature: FloatArray) -> FloatArray:
+    """``R / R_25`` at the hottest temperature :func:`winding_factor` gives (the max winding temperature, else
+    :data:`UNRATED_MAX_TEMPERATURE`) where the thermal resistances are known, else 1: where the warm
+    iteration starts (a candidate whose cycle is that hot or hotter is done at once)."""
+    rth = np.asarray(rth_total, dtype=np.float64)
+    t_max = np.asarray(max_temperature, dtype=np.float64)
+    top = np.where(np.isfinite(t_max) & (t_max > 0.0), t_max, UNRATED_MAX_TEMPERATURE)
+    return np.where(np.isfinite(rth) & (rth > 0.0), thermal.resistance_at(1.0, top), 1.0)
+
+
+def winding_factor(rt: Ratings, resistance_25: FloatArray, max_temperature: FloatArray,
+                   fixed_temperature: float | None = None) -> FloatArray:  # fmt: skip
+    """The next winding resistance factor ``R / R_25`` of the warm iteration: ``R(T) / R_25`` at the cycle's
+    steady temperature ``rt.winding_temperature`` (at most the max winding temperature where the datasheet
+    gives one: a candidate hotter than that fails the heat check whatever its move; else at most
+    :data:`UNRATED_MAX_TEMPERATURE`), also where the cycle has no steady state (a runaway); 1 where no
+    temperature is known (no thermal data, no dwell).  With ``fixed_temperature`` [K] that temperature for
+    every candidate."""
+    r25 = np.asarray(resistance_25, dtype=np.float64)
+    if fixed_temperature is not None:
+        return np.broadcast_to(thermal.resistance_at(1.0, fixed_temperature), r25.shape).astype(np.float64)
+    t = np.asarray(rt.winding_temperature, dtype=np.float64)
+    t_max = np.asarray(max_temperature, dtype=np.float64)
+    known_max = np.isfinite(t_max) & (t_max > 0.0)
+    t = np.minimum(t, np.where(known_max, t_max, UNRATED_MAX_TEMPERATURE))
+    steady = np.isfinite(t) & (t > 0.0)
+    f = thermal.resistance_at(1.0, np.where(steady, t, thermal.T_REF))
+    return np.where(steady & (f > 0.0), f, 1.0)
+
+
+__all__ = ["RATED_AMBIENT", "UNRATED_MAX_TEMPERATURE", "WINDING_ITER", "WINDING_XTOL", "Ratings", "continuous_current", "dissipation_limit",
+           "hottest_factor", "rate", "winding_factor"]

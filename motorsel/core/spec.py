@@ -131,6 +131,7 @@ VALID_RANGES: dict[str, tuple[float, float, str]] = {
     "voltage_max": (1e-6, 1e9, "V"),
     "current_max": (1e-9, 1e9, "A"),
     "dwell": (0.0, 1e9, "s"),
+    "winding_temperature": (173.15, 573.15, "K"),
 }
 """The input range the engine is verified for (closed intervals, SI; every corner of it evaluates the bundled
 catalogue without overflow, NaN or a floating-point warning).  It is many orders of magnitude wider than any
@@ -291,6 +292,9 @@ class MoveSpec:
     """Trapezoid and s-curve: the share of the move time spent accelerating (and the same decelerating), (0, 0.5]."""
     jerk_fraction: float = 0.25
     """S-curve: the share of each accelerating phase with non-zero jerk, [0, 1]."""
+    winding_temperature: float | None = None
+    """[K] The winding temperature every move is solved at; None: the one each candidate's own cycle reaches
+    with a dwell (iterated to consistency), ``R_25`` without one."""
 
     def __post_init__(self) -> None:
         def positive(name: str, value: float | None, allow_zero: bool = False) -> None:
@@ -313,6 +317,7 @@ class MoveSpec:
         positive("series_value", self.series_value, allow_zero=True)
         positive("dwell", self.dwell, allow_zero=True)
         positive("ambient", self.ambient)
+        positive("winding_temperature", self.winding_temperature)
         for name, key in (
             *((("load_inertia", "load_inertia"),) if self.load_inertia or not linear_mass else ()),
             ("distance", "distance"),
@@ -323,6 +328,7 @@ class MoveSpec:
             ("voltage_max", "voltage_max"),
             ("current_max", "current_max"),
             ("dwell", "dwell"),
+            ("winding_temperature", "winding_temperature"),
         ):
             if getattr(self, name) is None:  # drive limits and dwell are optional
                 continue
