@@ -1,0 +1,170 @@
+"""The switch instants of the time-optimal voltage-mode move with winding inductance (for :mod:`.inductive`).
+
+The move is ``+U`` from rest, ``-U`` from ``t_1``, ``+U`` from ``t_2`` to ``T``.  In the backward times
+``a = T - t_1``, ``b = T - t_2`` (``0 < b < a < T``) the two rest conditions ``i(T) = w(T) = 0`` do not depend on
+``U`` (the system is linear) and read, for both eigenvalues ``-lambda`` of the winding (``docs/inductance.md``),
+
+    e^{-lambda b} - e^{-lambda a} = (1 - e^{-lambda T}) / 2,
+
+or in the real form of :mod:`._inductive_segments` (half the sum and the divided difference of the two)
+
+    F1 = E(b) - E(a) - (1 - E(T)) / 2 = 0,   F2 = S(b) - S(a) + S(T) / 2 = 0.
+
+Overdamped (real eigenvalues, critical damping included): the slow eigenvalue's equation gives ``a(b)`` in closed
+form, and ``F2(b, a(b))`` is strictly increasing in ``b`` on the bracket ``(0, phi_1)``, ``phi_1 =
+T/2 - ln cosh(lambda_1 T / 2) / lambda_1`` (negative at 0, positive at ``phi_1``): a safeguarded Newton.
+Underdamped: continuation in ``L`` from the critically damped winding of the same ``R, J, k`` (2-D Newton per step),
+then Pontryagin's condition is checked (the switching function has no zero but ``t_1``, ``t_2``; guaranteed where
+``omega T < pi``, which holds whenever ``T < pi tau_m``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from motorsel.core.moves import _inductive_segments as sg
+from motorsel.core.numerics import FloatArray, ln_cosh, ln_cosh_over_sq
+
+_EPS = float(np.finfo(np.float64).eps)
+_STEPS = 1.25  # continuation: L grows by at most this factor per step
+_MAX_STEPS = 200
+_GRID = 512  # Pontryagin check: samples of the switching function over the move
+
+
+def phi(lam: FloatArray, t: FloatArray) -> FloatArray:
+    """``T/2 - ln cosh(lambda T / 2) / lambda``: ``a`` at ``b = 0`` (the paper's ``T - t_1``)."""
+    y = 0.5 * lam * t
+    return 0.5 * t * (1.0 - y * ln_cosh_over_sq(y))
+
+
+def _a_of_b(l1: FloatArray, h1: FloatArray, b: FloatArray) -> FloatArray:
+    return -np.log1p(np.expm1(-l1 * b) - h1) / l1
+
+
+def overdamped(r: sg.Rates, t: FloatArray, iters: int = 200) -> tuple[FloatArray, FloatArray, np.ndarray]:
+    """``(b, a, converged)`` for real eigenvalues (``r.over``), by a safeguarded Newton in ``b``."""
+    with np.errstate(all="ignore"):
+        l1, l2 = r.slow, r.alpha + r.root
+        h1 = -0.5 * np.expm1(-l1 * t)
+        hi = phi(l1, t)
+        lo = np.zeros_like(hi)
+        b = -np.log(-0.5 * np.expm1(-l2 * t) + np.exp(-l2 * hi)) / l2  # the fast equation with a = phi_1
+        b = np.where((b > 0.0) & (b < hi), b, 0.5 * hi)
+        _, s_t = sg.es(r, t)
+        done = np.zeros(b.shape, dtype=bool)
+        for _ in range(iters):
+            a = _a_of_b(l1, h1, b)
+            e_b, s_b = sg.es(r, b)
+            f = s_b - sg.es(r, a)[1] + 0.5 * s_t
+            _, ds_b = sg.d_es(r, e_b, s_b)
+            ea_hat, sa_hat = sg.es_scaled(r, a)  # S'(a) a'(b) = (E(a) - alpha S(a)) e^{-l1 b} / e^{-l1 a}
+            df = ds_b - (ea_hat - r.alpha * sa_hat) * np.exp(-l1 * b)
+            lo = np.where(f < 0.0, b, lo)
+            hi = np.where(f > 0.0, b, hi)
+            bn = b - f / df
+            inside = (bn > lo) & (bn < hi) & np.isfinite(bn)
+            bn = np.where(inside, bn, 0.5 * (lo + hi))
+            conv = (np.abs(bn - b) <= 4.0 * _EPS * b) | (f == 0.0) | (hi - lo <= 4.0 * _EPS * hi)
+            b = np.where(done, b, bn)
+            done |= conv
+            if done.all():
+                break
+        a = _a_of_b(l1, h1, b)
+        ok = done & np.isfinite(a) & (b > 0.0) & (a > b) & (a < t)
+    return b, a, ok
+
+
+def distance_per_volt_over(r: sg.Rates, t: FloatArray, b: FloatArray) -> FloatArray:
+    """``T - 2 (a - b)`` (``k_e x(T) / U``) for real eigenvalues, without the cancellation of the difference:
+    ``(2 / lambda_1) [ln cosh(y) + log1p(-tanh(y) expm1(lambda_1 b))]``, ``y = lambda_1 T / 2``."""
+    with np.errstate(all="ignore"):
+        l1 = r.slow
+        y = 0.5 * l1 * t
+        return 2.0 * (ln_cosh(y) + np.log1p(-np.tanh(y) * np.expm1(l1 * b))) / l1
+
+
+def _residual(r: sg.Rates, t: FloatArray, b: FloatArray, a: FloatArray):
+    e_t, s_t = sg.es(r, t)
+    e_b, s_b = sg.es(r, b)
+    e_a, s_a = sg.es(r, a)
+    f1 = e_b - e_a - 0.5 * (1.0 - e_t)
+    f2 = s_b - s_a + 0.5 * s_t
+    de_b, ds_b = sg.d_es(r, e_b, s_b)
+    de_a, ds_a = sg.d_es(r, e_a, s_a)
+    return f1, f2, de_b, -de_a, ds_b, -ds_a
+
+
+def newton2(
+    r: sg.Rates, t: FloatArray, b: FloatArray, a: FloatArray, iters: int
+) -> tuple[FloatArray, FloatArray, np.ndarray]:
+    """Newton on ``(F1, F2) = 0`` in ``(b, a)`` kept inside ``0 < b < a < T``; ``converged`` where the last step was
+    below the rounding."""
+    done = np.zeros(b.shape, dtype=bool)
+    with np.errstate(all="ignore"):
+        for _ in range(iters):
+            f1, f2, j11, j12, j21, j22 = _residual(r, t, b, a)
+            det = j11 * j22 - j12 * j21
+            db = (-f1 * j22 + j12 * f2) / det
+            da = (-j11 * f2 + j21 * f1) / det
+            lam = np.ones_like(b)
+            for _ in range(40):  # shorten the step until it stays inside the domain
+                bn, an = b + lam * db, a + lam * da
+                bad = ~((bn > 0.0) & (an > bn) & (an < t))
+                if not bad.any():
+                    break
+                lam = np.where(bad, 0.5 * lam, lam)
+            bn, an = b + lam * db, a + lam * da
+            good = np.isfinite(bn) & np.isfinite(an) & (bn > 0.0) & (an > bn) & (an < t)
+            # the times are known to the rounding of the longest, a (a step of a few ulp of a is noise)
+            conv = good & (np.abs(lam * db) <= 16.0 * _EPS * a) & (np.abs(lam * da) <= 16.0 * _EPS * a)
+            conv |= good & (f1 == 0.0) & (f2 == 0.0)
+            b = np.where(done | ~good, b, bn)
+            a = np.where(done | ~good, a, an)
+            done |= conv
+            if done.all():
+                break
+    return b, a, done
+
+
+def underdamped(res: FloatArray, ind: FloatArray, ke: FloatArray, kt: FloatArray, inertia: FloatArray,
+                t: FloatArray) -> tuple[FloatArray, FloatArray, np.ndarray]:  # fmt: skip
+    """``(b, a, converged)`` for complex eigenvalues: from the critically damped winding ``L_c = R^2 J / (4 k_e k_t)``
+    (solved by :func:`overdamped`) along ``L_c (L / L_c)^s``, ``s`` from 0 to 1, by Newton at every step."""
+    l_c = res * res * inertia / (4.0 * ke * kt)
+    b, a, ok = overdamped(sg.rates(res, l_c, ke, kt, inertia, critical=True), t)
+    ratio = np.log(ind / l_c)
+    steps = int(min(max(np.ceil(np.max(ratio, initial=0.0) / np.log(_STEPS)), 1), _MAX_STEPS))
+    for j in range(1, steps + 1):
+        r = sg.rates(res, l_c * np.exp(ratio * (j / steps)), ke, kt, inertia)
+        b, a, conv = newton2(r, t, b, a, 60 if j == steps else 8)
+    return b, a, ok & conv
+
+
+def pontryagin_ok(r: sg.Rates, t: FloatArray, b: FloatArray, a: FloatArray) -> np.ndarray:
+    """Whether the switching function ``sigma(tau) = c0 + c1 E(tau) + c2 S(tau)`` (``tau = T - t``) that vanishes at
+    ``b`` and ``a`` has the move's signs (+ on ``(0, b)``, - on ``(b, a)``, + on ``(a, T)``, up to one sign) and no
+    other zero; sampled on a grid where ``omega T >= pi`` (elsewhere true by Rolle: ``sigma'`` has one zero)."""
+    need = ~r.over & (r.root * t >= np.pi)
+    ok = np.ones(b.shape, dtype=bool)
+    if not need.any():
+        return ok
+    k = np.flatnonzero(need)
+    rk, tk, bk, ak = r.take(k), t[k], b[k], a[k]
+    e_t, s_t = sg.es(rk, tk)
+    c1, c2 = -0.5 * s_t, -0.5 * (1.0 - e_t)
+    e_b, s_b = sg.es(rk, bk)
+    c0 = -(c1 * e_b + c2 * s_b)
+    tau = tk * (np.arange(1, _GRID) / _GRID)[:, None]
+    e, s = sg.es(rk, tau)
+    sig = c0 + c1 * e + c2 * s
+    e_m, s_m = sg.es(rk, 0.5 * (ak + bk))
+    sign_mid = np.sign(c0 + c1 * e_m + c2 * s_m)
+    want = np.where((tau > bk) & (tau < ak), sign_mid, -sign_mid)
+    scale = np.max(np.abs(sig), axis=0)
+    near = (np.abs(tau - bk) < 1e-6 * tk) | (np.abs(tau - ak) < 1e-6 * tk)
+    fine = near | (sig * want > -1e-12 * scale)
+    ok[k] = np.all(fine, axis=0) & (sign_mid != 0.0)
+    return ok
+
+
+__all__ = ["distance_per_volt_over", "newton2", "overdamped", "phi", "pontryagin_ok", "underdamped"]

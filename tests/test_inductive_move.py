@@ -1,0 +1,215 @@
+"""The time-optimal voltage-mode move with winding inductance (``motorsel.core.moves.inductive``).
+
+Checked against things the solver does not share: the ODE integrated by ``solve_ivp``
+(``tests/reference/inductive_ode.py``), a direct optimisation of the voltage over every piecewise-constant control
+(``tests/reference/inductive_lp.py``) and the paper's closed form (``motorsel.core.theory``) as ``L -> 0``.
+
+The random motors: ``R``, ``k`` and the motor's own ``tau_m = R J_m / k^2`` log-uniform over the seeded catalogue's
+5-95 % ranges (``sqlite:////tmp/dev-default.sqlite``, the 1033 motors with ``R``, ``L``, ``k_t`` and ``J`` given:
+``R`` 0.17-42 Ohm, ``k_t`` 2.4e-3-0.80 N m/A, ``tau_m`` 1.2-19 ms; their ``L / R`` is 11 us-2.1 ms and
+``4 L/R > tau_m`` holds for 13 % of them alone), a load of 0.1-30 times the rotor inertia, ``Gamma = T / (2 tau_m)``
+of the whole axis 0.05-10 and ``L / R`` 0.1 %-50 % of the move time: about a quarter of the draws are underdamped.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from motorsel.core import theory
+from motorsel.core.moves import inductive as ind
+from tests.reference.inductive_lp import least_voltage
+from tests.reference.inductive_ode import simulate
+
+U_N = 24.0
+
+
+def _draw(n: int, seed: int = 20240610) -> dict[str, np.ndarray]:
+    rng = np.random.default_rng(seed)
+
+    def lu(lo: float, hi: float) -> np.ndarray:
+        return np.exp(rng.uniform(np.log(lo), np.log(hi), n))
+
+    res, kt, tau_m0 = lu(0.17, 42.0), lu(2.4e-3, 0.80), lu(1.2e-3, 1.9e-2)
+    ke = kt * rng.uniform(0.9, 1.1, n)  # the datasheet's k_e and k_t differ by a few per cent
+    inertia = tau_m0 * ke * kt / res * (1.0 + lu(0.1, 30.0))
+    t = 2.0 * lu(0.05, 10.0) * res * inertia / (ke * kt)
+    return {"res": res, "ind": lu(1e-3, 0.5) * t * res, "kt": kt, "ke": ke, "inertia": inertia, "dist": lu(0.1, 100.0),
+            "t": t}  # fmt: skip
+
+
+def _solve(c: dict[str, np.ndarray], **kw) -> ind.InductiveResult:
+    return ind.solve(c["res"], c["ind"], c["kt"], c["inertia"], c["dist"], c["t"], U_N, k_e=c["ke"], **kw)
+
+
+def _paper_k(res, ke, kt, inertia, dist, t):
+    """The paper's least voltage scale (Eq. 51 with the whole axis: ``eta = 1``, ``T_m = R J / (k_e k_t)``)."""
+    per_volt = theory.distance_in_time(t, 1.0, res * inertia / (ke * kt), 1.0 / ke)
+    return dist / (per_volt * U_N)
+
+
+CASES = _draw(200)
+
+
+def test_the_ode_lands_at_rest_at_the_distance_and_agrees_on_peaks_and_energies():
+    r = _solve(CASES)
+    assert np.all(r.reasons == 0), np.unique(r.reasons, return_counts=True)
+    assert 20 <= np.count_nonzero(r.underdamped) <= 180  # both regimes are exercised
+    for j in range(len(CASES["t"])):
+        c = {key: float(v[j]) for key, v in CASES.items()}
+        s = simulate(c["res"], c["ind"], c["kt"], c["ke"], c["inertia"], r.voltage[j], r.switch_time[j],
+                     r.reverse_time[j], c["t"], c["dist"])  # fmt: skip
+        msg = f"case {j}: {c}"
+        assert s.distance == pytest.approx(c["dist"], rel=1e-8), msg
+        assert abs(s.speed) <= 1e-8 * s.peak_speed, msg
+        assert abs(s.current) <= 1e-8 * s.peak_current, msg
+        assert r.peak_current[j] == pytest.approx(s.peak_current, rel=1e-8), msg
+        assert r.peak_speed[j] == pytest.approx(s.peak_speed, rel=1e-8), msg
+        assert r.energy_drawn[j] == pytest.approx(s.energy_drawn, rel=1e-8), msg
+        assert abs(r.energy_returned[j] - s.energy_returned) <= 1e-8 * s.energy_drawn, msg
+        assert r.copper_loss[j] == pytest.approx(s.copper_loss, rel=1e-8), msg
+        assert r.energy_in[j] == pytest.approx(s.energy_drawn - s.energy_returned, rel=1e-8), msg
+
+
+def test_no_lower_voltage_reaches_the_target_in_the_time():
+    """Time-optimality: over every control piecewise constant on N intervals (no switch structure assumed) the least
+    voltage is never below the solver's and tends to it from above (about second order in 1/N)."""
+    picks = [int(j) for j in np.flatnonzero(_solve(CASES).underdamped)[:3]]
+    picks += [int(j) for j in np.flatnonzero(~_solve(CASES).underdamped)[:3]]
+    r = _solve(CASES)
+    for j in picks:
+        c = {key: float(v[j]) for key, v in CASES.items()}
+        u = r.voltage[j]
+        u1, _ = least_voltage(c["res"], c["ind"], c["kt"], c["ke"], c["inertia"], c["dist"], c["t"], 300)
+        u2, ctrl = least_voltage(c["res"], c["ind"], c["kt"], c["ke"], c["inertia"], c["dist"], c["t"], 600)
+        assert u1 >= u * (1.0 - 1e-9) and u2 >= u * (1.0 - 1e-9), j
+        assert u2 - u <= 0.6 * (u1 - u) + 1e-9 * u, j  # converging to the solver's voltage
+        assert u2 <= u * (1.0 + 1e-3), j
+        # the optimal discretised control is the solver's +,-,+ (except on the intervals holding a switch)
+        mid = (np.arange(600) + 0.5) * c["t"] / 600
+        expect = np.where((mid > r.switch_time[j]) & (mid < r.reverse_time[j]), -u2, u2)
+        away = (np.abs(mid - r.switch_time[j]) > c["t"] / 600) & (np.abs(mid - r.reverse_time[j]) > c["t"] / 600)
+        assert np.allclose(ctrl[away], expect[away], rtol=1e-6, atol=1e-6 * u2), j
+
+
+@pytest.mark.parametrize("share", [1e-14, 1e-13, 1e-12])
+def test_reduces_to_the_paper_as_the_inductance_vanishes(share):
+    c = dict(CASES)
+    c["ind"] = share * c["t"] * c["res"]
+    r = _solve(c)
+    k0 = _paper_k(c["res"], c["ke"], c["kt"], c["inertia"], c["dist"], c["t"])
+    assert np.all(r.reasons == 0)
+    np.testing.assert_allclose(r.k, k0, rtol=1e-9)
+    np.testing.assert_allclose(r.k_neglected, k0, rtol=1e-12)
+    gamma = 0.5 * c["t"] * c["ke"] * c["kt"] / (c["res"] * c["inertia"])
+    np.testing.assert_allclose(r.switch_time, theory.reversal_time(gamma) * c["t"], rtol=1e-9)  # Eq. 21
+    np.testing.assert_allclose(r.reverse_time, c["t"], rtol=1e-9)
+
+
+def test_zero_inductance_is_the_paper_move():
+    c = dict(CASES)
+    c["ind"] = np.zeros_like(c["t"])
+    r = _solve(c)
+    k0 = _paper_k(c["res"], c["ke"], c["kt"], c["inertia"], c["dist"], c["t"])
+    np.testing.assert_allclose(r.k, k0, rtol=1e-12)
+    gamma = 0.5 * c["t"] * c["ke"] * c["kt"] / (c["res"] * c["inertia"])
+    w_r = r.voltage / c["ke"] * np.tanh(gamma)  # Eq. 41: the reversal speed
+    np.testing.assert_allclose(r.peak_speed, w_r, rtol=1e-12)
+    np.testing.assert_allclose(r.peak_current, (r.voltage + c["ke"] * w_r) / c["res"], rtol=1e-12)  # the plug
+    assert np.all(r.energy_returned == 0.0)
+
+
+def test_continuous_at_zero_inductance_and_the_last_segment_lasts_tau_e_ln2():
+    c = {key: v[:50] for key, v in CASES.items()}
+    k0 = _paper_k(c["res"], c["ke"], c["kt"], c["inertia"], c["dist"], c["t"])
+    rise = []
+    for share in (1e-6, 1e-5):
+        c["ind"] = share * c["t"] * c["res"]
+        r = _solve(c)
+        rise.append(r.k / k0 - 1.0)
+        tail = c["t"] - r.reverse_time
+        np.testing.assert_allclose(tail / (share * c["t"] * np.log(2.0)), 1.0, rtol=1e-3)
+    # k -> k_0 at least linearly in tau_e / T (quadratically for long moves: there the first-order effects of the
+    # last segment, -2 tau_e ln 2 on the distance, and of the faster slow mode, +2 tau_e ln 2, cancel)
+    assert np.all(rise[1] > 0.0) and np.all(rise[0] > 0.0)
+    assert np.all(rise[0] <= 0.11 * rise[1])
+    assert np.all(rise[1] <= 10.0 * 1e-5)
+
+
+def test_the_voltage_grows_with_an_overdamped_inductance_and_always_exceeds_the_papers():
+    c = {key: v[:20] for key, v in CASES.items()}
+    shares = np.geomspace(1e-4, 2.0, 60)
+    ks, under = [], []
+    for share in shares:
+        c["ind"] = share * c["t"] * c["res"]
+        r = _solve(c)
+        assert np.all(r.reasons == 0)
+        assert np.all(r.k > r.k_neglected)
+        ks.append(r.k)
+        under.append(r.underdamped)
+    ks, under = np.array(ks), np.array(under)
+    over_pair = ~under[1:] & ~under[:-1]
+    assert np.all(np.diff(ks, axis=0)[over_pair] > 0.0)
+    assert np.any(under[0] != under[-1])  # the sweep crosses critical damping
+
+
+def test_a_strongly_underdamped_winding_can_need_less_voltage_with_more_inductance():
+    """Not monotone in general: case 4 (Gamma = 9.2, 4 tau_e / tau_m 20 -> 27) needs 3 % less voltage at the larger
+    ``L``.  The direct optimisation says so too: the dip is the system's, not the solver's."""
+    c = {key: v[4:5].copy() for key, v in CASES.items()}
+    found, lp = [], []
+    for share in (0.2668, 0.3733):
+        c["ind"] = share * c["t"] * c["res"]
+        r = _solve(c)
+        assert r.underdamped[0] and r.reasons[0] == 0
+        found.append(r.voltage[0])
+        lp.append(
+            least_voltage(*(float(c[key][0]) for key in ("res", "ind", "kt", "ke", "inertia", "dist", "t")), 400)[0]
+        )
+    assert found[1] < 0.98 * found[0]
+    assert lp[1] < 0.98 * lp[0]
+    np.testing.assert_allclose(found, lp, rtol=2e-5)
+
+
+def test_the_shortest_move_at_a_voltage_is_the_inverse():
+    c = {key: v[:60] for key, v in CASES.items()}
+    r = _solve(c)
+    k_max = r.k * np.exp(np.linspace(-1.0, 1.0, 60))
+    t_min = ind.min_move_time(c["res"], c["ind"], c["kt"], c["inertia"], c["dist"], U_N, k_max, k_e=c["ke"])
+    assert np.all(t_min > 0.0)
+    back = ind.solve(c["res"], c["ind"], c["kt"], c["inertia"], c["dist"], t_min, U_N, k_e=c["ke"])
+    np.testing.assert_allclose(back.k, k_max, rtol=1e-10)
+    via = _solve(c, k_max=k_max)
+    np.testing.assert_allclose(via.min_move_time, t_min, rtol=1e-14)
+    # L = 0: the paper's Eq. 52
+    t0 = ind.min_move_time(c["res"], 0.0, c["kt"], c["inertia"], c["dist"], U_N, k_max, k_e=c["ke"])
+    tau_m = c["res"] * c["inertia"] / (c["ke"] * c["kt"])
+    np.testing.assert_allclose(t0, theory.time_for_distance(c["dist"], 1.0, tau_m, k_max * U_N / c["ke"]), rtol=1e-9)
+    assert np.all(t_min > t0)
+
+
+def test_refused_and_extreme_inputs_give_finite_zeros_and_no_warning():
+    n = 9
+    ones = np.ones(n)
+    res = np.array([1.0, -1.0, np.nan, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+    ind_ = np.array([np.nan, 1e-3, 1e-3, -1e-3, 1e-3, 1e-3, 1e-3, 1e-20, 10.0])
+    t = np.array([1e-2, 1e-2, 1e-2, 1e-2, 0.0, np.inf, 1e-2, 1e-2, 1e-5])
+    r = ind.solve(res, ind_, 0.05 * ones, 1e-5 * ones, ones, t, U_N, k_max=ones)
+    assert np.all(r.reasons[:6] == ind.BAD_INPUT)
+    assert np.all(r.reasons[6:8] == 0)
+    assert r.reasons[8] in (0, ind.NO_CONVERGENCE)  # L / R a thousand move times: ill-conditioned, refused or solved
+    for name in ind.InductiveResult.__dataclass_fields__:
+        val = getattr(r, name)
+        assert np.all(np.isfinite(val)), name
+        assert name == "reasons" or np.all(val[:6] == 0), name
+    # corners: tau_e from 1e-15 to 1e3 move times, Gamma from 1e-6 to 1e3
+    share, gam = np.meshgrid(np.geomspace(1e-15, 1e3, 19), np.geomspace(1e-6, 1e3, 10))
+    tau_m = 1.0 * 1e-5 / 0.05**2
+    t = 2.0 * gam.ravel() * tau_m
+    r = ind.solve(1.0, share.ravel() * t, 0.05, 1e-5, 1.0, t, U_N, k_max=1.0)
+    assert np.all(np.isin(r.reasons, (0, ind.NO_CONVERGENCE, ind.UNDERDAMPED)))
+    # refused only beyond the catalogue: L / R above the move time, or a move of 2000 mechanical time constants
+    ok = (share.ravel() <= 1.0) & (gam.ravel() <= 100.0)
+    assert np.all(r.reasons[ok] == 0)
+    for name in ind.InductiveResult.__dataclass_fields__:
+        assert np.all(np.isfinite(getattr(r, name))), name
