@@ -213,3 +213,14 @@ def test_refused_and_extreme_inputs_give_finite_zeros_and_no_warning():
     assert np.all(r.reasons[ok] == 0)
     for name in ind.InductiveResult.__dataclass_fields__:
         assert np.all(np.isfinite(getattr(r, name))), name
+
+
+def test_a_candidate_does_not_depend_on_its_batch():
+    """The continuation's step count and the zero count follow the batch's worst case: the answers must not."""
+    c = _draw(2000, seed=3)
+    full = _solve(c, k_max=1.0)
+    assert np.count_nonzero(full.min_move_time == 0.0) <= 2  # refused only far outside the catalogue
+    for j in (69, 138, 224, 1800):
+        one = _solve({key: v[j : j + 1] for key, v in c.items()}, k_max=1.0)
+        assert one.k[0] == pytest.approx(full.k[j], rel=1e-12)
+        assert one.min_move_time[0] == pytest.approx(full.min_move_time[j], rel=1e-11, abs=0.0)

@@ -98,8 +98,9 @@ def newton2(
     r: sg.Rates, t: FloatArray, b: FloatArray, a: FloatArray, iters: int
 ) -> tuple[FloatArray, FloatArray, np.ndarray]:
     """Newton on ``(F1, F2) = 0`` in ``(b, a)`` kept inside ``0 < b < a < T``; ``converged`` where the last step was
-    below the rounding."""
+    below the rounding (or the steps stopped shrinking below ``1e-10 a``)."""
     done = np.zeros(b.shape, dtype=bool)
+    prev = np.full(b.shape, np.inf)
     with np.errstate(all="ignore"):
         for _ in range(iters):
             f1, f2, j11, j12, j21, j22 = _residual(r, t, b, a)
@@ -118,6 +119,10 @@ def newton2(
             # the times are known to the rounding of the longest, a (a step of a few ulp of a is noise)
             conv = good & (np.abs(lam * db) <= 16.0 * _EPS * a) & (np.abs(lam * da) <= 16.0 * _EPS * a)
             conv |= good & (f1 == 0.0) & (f2 == 0.0)
+            # or stalled at the rounding noise of an ill-conditioned system (the rest check in the caller decides)
+            size = np.maximum(np.abs(lam * db), np.abs(lam * da))
+            conv |= good & (size <= 1e-10 * a) & (size >= 0.5 * prev)
+            prev = np.where(good, size, prev)
             b = np.where(done | ~good, b, bn)
             a = np.where(done | ~good, a, an)
             done |= conv
