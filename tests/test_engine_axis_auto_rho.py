@@ -71,8 +71,9 @@ def test_auto_rho_is_the_smallest_feasible_rho_on_a_grid(sample: CatalogArrays) 
     none = real & ((auto.reasons & NO_SERIES_RESISTANCE) != 0)
     assert not np.any(any_grid[none])
     assert np.all(auto.rho[real & feasible_grid[0]] == 0.0)
-    # the resistor in ohms is rho times the winding's resistance
-    r_m = build(MOVE, sample).params.resistance
+    # the resistor in ohms is rho times the winding's resistance (the warm one the move is solved at)
+    r_m = auto.ratings.winding_resistance
+    assert np.all(r_m[real] >= build(MOVE, sample).params.resistance[real])
     assert np.allclose(auto.series_resistance[real], auto.rho[real] * r_m[real], rtol=1e-15, atol=0.0)
 
 
@@ -81,7 +82,9 @@ def test_free_gear_auto_rho_is_the_boundary_at_its_ratio(sample: CatalogArrays) 
     auto = evaluate(move, sample)
     need = np.flatnonzero(auto.feasible & (auto.rho > 0) & (auto.coupling == GEAR))
     assert need.size >= 3
-    built = build(move, sample)
+    # at the warm winding the engine solved each move at
+    r25 = sample.motors.terminal_resistance[auto.motor_index]
+    built = build(move, sample, np.where(auto.ratings.winding_resistance > 0, auto.ratings.winding_resistance / r25, 1.0))
     for scale, expect in ((1.0, True), (1.0 - 1e-6, False)):
         rho = np.zeros(len(auto))
         rho[need] = auto.rho[need] * scale

@@ -53,6 +53,7 @@ class Built:
     flagged: np.ndarray  # bool
     no_load_current: FloatArray  # [A], nan unknown
     gear_efficiency: FloatArray  # catalogue gearhead efficiency, nan unknown; 1 for gear / direct
+    rated_power: FloatArray  # the datasheet's P_m = Q_25 N_0 / 4 [W] at 25 degC (the "rated" objective's key)
 
     def take(self, idx: np.ndarray) -> Built:
         """The candidates ``idx`` alone."""
@@ -105,7 +106,7 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
 
     q0, n0, i_rotor = motor(m.stall_torque), motor(m.no_load_speed), motor(m.rotor_inertia)
     r_m, v_n = motor(m.terminal_resistance), motor(m.nominal_voltage)
-    r_25 = r_m
+    r_25, p_m_25 = r_m, 0.25 * q0 * n0
     if resistance_factor is not None:  # the warm winding: R = f R_25, the stall torque k_t V_n / R
         f = np.asarray(resistance_factor, dtype=f64)
         r_m, q0 = r_25 * f, q0 / f
@@ -219,5 +220,6 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
         flagged=flagged,
         no_load_current=motor(m.no_load_current),
         gear_efficiency=pair(pr.efficiency, 1.0),
+        rated_power=clean(p_m_25),
     )
     return out if subset is None else out.take(subset)

@@ -189,7 +189,9 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
     )
     mass, price = built.mass, built.price
     key = {
-        "rated": p_m,  # the smallest motor first, as the paper's engine (the ratio: its least voltage)
+        # the smallest motor first, as the paper's engine (the ratio: its least voltage), by its datasheet size
+        # (a warm winding's P_m is smaller: no candidate gains by running hot)
+        "rated": built.rated_power,
         "peak": u * i_pk,
         "average": full(c["dissipation"]),
         "time": min_time,

@@ -403,7 +403,7 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
 
     mass, price = built.mass, built.price
     key = {
-        "rated": out["P_m"],
+        "rated": built.rated_power,  # the datasheet's P_m (a warm winding's is smaller)
         "peak": out["input_power_peak"],
         "average": out["motor_dissipation_avg"],
         "time": out["min_move_time"],
