@@ -27,12 +27,13 @@ from pathlib import Path
 from typing import Literal
 
 from motorsel.catalog.cells import RowError, row_message
+from motorsel.catalog.columnar import fast_values
 from motorsel.catalog.detect import MOTORSEL_PROFILE_NAME, detect, motorsel_profile
 from motorsel.catalog.locate import bundled_files, locate_catalogs_dir
 from motorsel.catalog.profiles import AUX_FIELDS, get_profile
 from motorsel.catalog.records import CompatRecord, MemorySeen, ParsedFile, Record, Rejected, SeenIndex
-from motorsel.catalog.rows import Columns, compat_row, derive_and_check, row_record
-from motorsel.catalog.textfile import csv_rows, open_regular, read_rows, row_problem, scan, shown
+from motorsel.catalog.rows import Columns, compat_row, derive_and_check, prepared, read_row
+from motorsel.catalog.textfile import clean_rows, csv_rows, open_regular, read_rows, row_problem, scan, shown
 from motorsel.errors import CatalogError
 
 __all__ = [
@@ -142,26 +143,36 @@ class Datasheet:
         ) as rows:
             if cols is not None:
                 next(rows)  # the header
-            for line, row in rows:
-                self.n_rows += 1
-                try:
-                    if cols is None:
-                        buf.append(compat_row(pattern, prof.key_pattern, line, row))
-                    elif skips and (hit := cols.skip_rule(row)) is not None:
-                        self.skipped.append(Rejected(line, *hit))
-                    else:
-                        rec, aux = row_record(cols, line, row)
-                        derive_and_check(rec, aux, fields_of)
-                        buf.append(rec)
-                except RowError as err:
-                    if self.on_error == "abort" and buf:
+            while True:
+                batch, failure = _read_batch(rows, size)
+                if cols is not None:  # the batch's plain number cells, a column at a time
+                    cells = prepared(cols, [row for _, row in batch])
+                    values = fast_values(cols, cells)
+                    clean = clean_rows(cells)
+                for k, (line, row) in enumerate(batch):
+                    self.n_rows += 1
+                    try:
+                        if cols is None:
+                            buf.append(compat_row(pattern, prof.key_pattern, line, row))
+                        elif skips and (hit := cols.skip_rule(row)) is not None:
+                            self.skipped.append(Rejected(line, *hit))
+                        else:
+                            rec, aux = read_row(cols, line, cells[k], values[k], clean)
+                            derive_and_check(rec, aux, fields_of)
+                            buf.append(rec)
+                    except RowError as err:
+                        if self.on_error == "abort" and buf:
+                            yield buf
+                            buf = []
+                        self._reject(line, err)
+                        continue
+                    if len(buf) >= size:
                         yield buf
                         buf = []
-                    self._reject(line, err)
-                    continue
-                if len(buf) >= size:
-                    yield buf
-                    buf = []
+                if failure is not None:  # the file is unreadable after the rows read (as when read row by row)
+                    raise failure
+                if len(batch) < size:
+                    break
             if buf:
                 yield buf
         self.rejected.sort(key=lambda r: r.line)
@@ -215,6 +226,19 @@ class Datasheet:
             kept.append(rec)
         seen.add("m", new)
         return kept
+
+
+def _read_batch(rows: Iterator[tuple[int, list[str]]], size: int) -> tuple[list, CatalogError | None]:
+    """The next ``size`` rows (fewer at the end) and the error that stopped the reading early, if any."""
+    batch: list[tuple[int, list[str]]] = []
+    try:
+        for item in rows:
+            batch.append(item)
+            if len(batch) >= size:
+                break
+    except CatalogError as exc:
+        return batch, exc
+    return batch, None
 
 
 def open_datasheet(path: str | Path, profile: str | Path | None = None, *, on_error: OnError = "abort") -> Datasheet:

@@ -106,6 +106,10 @@ class Columns:
             self.plan.append((i, f.name, f.name in AUX_FIELDS, fast and rng is not None, scale, offset, lo, hi,
                               lo_open, cmap.zero_is_not_given, _unit_text(cmap, column), column, cmap, f,
                               len(self.plan)))  # fmt: skip
+        #: per plan entry: whether a chunk's column of it is converted at once (:mod:`motorsel.catalog.columnar`)
+        self.columnar = tuple(e[3] and math.isfinite(e[4]) and e[4] != 0.0 and math.isfinite(e[5]) for e in self.plan)
+        self.no_values: tuple[None, ...] = (None,) * len(self.plan)
+        self.undefuse = prof.source == "motorsel"  # motorsel's own CSV (catalog export) defuses formula-like text
         used = {_norm(c.column) for c in prof.columns} | {_norm(c) for c in prof.template_columns()}
         self.extra = [(cell.strip(), i) for i, cell in enumerate(header) if _norm(cell) not in used and cell.strip()]
         self.aux_columns = [(header[self.index[_norm(c.column)]].strip(), self.index[_norm(c.column)])
@@ -174,14 +178,27 @@ def _identifier(column: str, raw: str, text: str, what: str, limit: int) -> None
     check_length(column, raw, text, what, limit)
 
 
+def prepared(cols: Columns, rows: list[list[str]]) -> list[list[str]]:
+    """The rows as :func:`read_row` takes them (the motorsel CSV format's formula-like text undefused)."""
+    return [[undefuse_cell(c) for c in row] for row in rows] if cols.undefuse else rows
+
+
 def row_record(cols: Columns, line: int, row: list[str]) -> tuple[Record, dict[str, float]]:
+    """One row of the file as a record and its auxiliary values (see :func:`read_row`)."""
+    return read_row(cols, line, prepared(cols, [row])[0], cols.no_values, False)
+
+
+def read_row(
+    cols: Columns, line: int, row: list[str], values: tuple[Any, ...], clean: bool
+) -> tuple[Record, dict[str, float]]:
+    """One :func:`prepared` row as a record and its auxiliary values; ``values`` are the row's
+    :func:`motorsel.catalog.columnar.fast_values` (or all None), ``clean`` whether its cells are known to pass
+    :func:`~motorsel.catalog.textfile.row_problem`."""
     prof = cols.prof
     table: Literal["motor", "gearhead"] = "motor" if prof.table == "motor" else "gearhead"
-    if prof.source == "motorsel":  # motorsel's own CSV (catalog export) defuses formula-like text
-        row = [undefuse_cell(c) for c in row]
     if len(row) != cols.n:
         raise RowError("", ",".join(row)[:60], f"has {len(row)} cells but the header has {cols.n}")
-    bad = row_problem(row)
+    bad = None if clean else row_problem(row)
     if bad is not None:
         i, reason = bad
         raise RowError(cols.header[i].strip(), row[i], reason)
@@ -223,8 +240,16 @@ def row_record(cols: Columns, line: int, row: list[str]) -> tuple[Record, dict[s
     # mapped cells
     not_given = prof.not_given
     number_match = _NUMBER.match
-    for i, name, is_aux, fast, scale, offset, lo, hi, lo_open, zero_ng, unit_text, column, cmap, f, slot in cols.plan:
+    for (i, name, is_aux, fast, scale, offset, lo, hi, lo_open, zero_ng, unit_text, column, cmap, f, slot), si in zip(
+        cols.plan, values, strict=True
+    ):
         raw = row[i]
+        if si is not None:  # read with its column (the fast path below, a chunk at a time)
+            if is_aux:
+                aux[name] = si
+            else:
+                fields[name] = FieldValue(si, raw, unit_text, column)
+            continue
         if fast:  # a plain number in a plain column: the common case, checked as the slow path would
             text = raw.strip()
             if text not in not_given and len(text) <= MAX_NUMBER_CHARS and number_match(text):

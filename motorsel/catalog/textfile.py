@@ -27,6 +27,7 @@ import re
 import stat
 import unicodedata
 from collections.abc import Iterator
+from itertools import chain
 from pathlib import Path
 from typing import BinaryIO
 
@@ -89,6 +90,15 @@ def row_problem(row: list[str]) -> tuple[int, str] | None:
         if reason:
             return i, reason
     return None  # pragma: no cover - the test above found something
+
+
+def clean_rows(rows: list[list[str]]) -> bool:
+    """True when :func:`row_problem` finds nothing in any row of ``rows`` (one search over all their cells)."""
+    texts = list(map("".join, rows))
+    if max(map(len, texts), default=0) > MAX_CELL_CHARS and max(map(len, chain.from_iterable(rows))) > MAX_CELL_CHARS:
+        return False
+    text = "".join(texts)
+    return text.isprintable() or not _BAD_IN_TEXT.search(text)  # (printable text has no control character)
 
 
 def identifier_problem(text: str) -> str | None:

@@ -1,0 +1,82 @@
+"""A chunk of datasheet rows read column by column: the plain number cells of a column converted at once.
+
+:func:`fast_values` gives, for every row of a chunk and every plan entry of :class:`motorsel.catalog.rows.Columns`,
+the SI value of a cell that takes the fast path (a plain number in a plain column, inside its physical range),
+else None: that cell is then read by :func:`motorsel.catalog.rows.row_record` one at a time, exactly as before
+(which is where every error is raised, in the row's order).  A column whose cells are all plain numbers is
+converted with :func:`float` in C (which refuses what is not a number) and checked against its range by its
+minimum and maximum; a column with other cells is sorted cell by cell, with the same test as the per-cell fast
+path.  Nothing here raises.
+
+:func:`motorsel.catalog.textfile.clean_rows` says whether every cell of a chunk passes
+:func:`~motorsel.catalog.textfile.row_problem` (one search over the joined chunk): a clean row is not searched again.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from motorsel.catalog.cells import MAX_NUMBER_CHARS, NUMBER
+
+if TYPE_CHECKING:
+    from motorsel.catalog.rows import Columns
+
+
+def _plain_numbers(texts: list[str]) -> list[float] | None:
+    """The numbers of ``texts`` (stripped cells, none a "not given" text) when every one is a plain number
+    (what :data:`NUMBER` matches, at most :data:`MAX_NUMBER_CHARS` long), else None.
+
+    :func:`float` accepts exactly what :data:`NUMBER` matches and, besides, digits grouped by ``_`` and the
+    words ``inf``, ``infinity`` and ``nan`` in any case (each has an ``n``); ``tests/test_import_speed.py``
+    compares the two on random texts.
+    """
+    if max(map(len, texts), default=0) > MAX_NUMBER_CHARS:
+        return None
+    joined = "".join(texts)
+    if "_" in joined or "n" in joined or "N" in joined:
+        return None
+    try:
+        return list(map(float, texts))
+    except ValueError:
+        return None
+
+
+def fast_values(cols: Columns, rows: list[list[str]]) -> list[tuple[Any, ...]]:
+    """Per row, per plan entry of ``cols``: the SI value when the cell takes the fast path, else None."""
+    n = cols.n
+    none = [None] * len(rows)
+    if not rows or not any(cols.columnar):
+        return [(None,) * len(cols.plan)] * len(rows)
+    pad = [""] * n  # a row of another length is refused by row_record before any value is used
+    table = list(zip(*[r if len(r) == n else pad for r in rows], strict=True))
+    not_given = cols.prof.not_given
+    match = NUMBER.match
+    out: list[list[Any]] = []
+    for entry in cols.plan:
+        i, _name, _aux, fast, scale, offset, lo, hi, lo_open, zero_ng = entry[:10]
+        if not fast or not cols.columnar[entry[14]]:
+            out.append(none)
+            continue
+        texts = list(map(str.strip, table[i]))
+        given = texts if not_given.isdisjoint(texts) else [t for t in texts if t not in not_given]
+        numbers = _plain_numbers(given)
+        if numbers:
+            si: list[Any] = [x * scale + offset for x in numbers]
+            low, high = min(si), max(si)
+            if (low > lo if lo_open else low >= lo) and high <= hi and not (zero_ng and 0.0 in numbers):
+                if given is not texts:  # a "not given" cell is read by read_row (its value is None)
+                    values = iter(si)
+                    si = [None if t in not_given else next(values) for t in texts]
+                out.append(si)
+                continue
+        column: list[float | None] = []
+        for t in texts:  # as the per-cell fast path of rows.read_row
+            if t not in not_given and len(t) <= MAX_NUMBER_CHARS and match(t):
+                x = float(t)
+                si_x = x * scale + offset
+                if (si_x > lo if lo_open else si_x >= lo) and si_x <= hi and not (zero_ng and x == 0.0):
+                    column.append(si_x)
+                    continue
+            column.append(None)
+        out.append(column)
+    return list(zip(*out, strict=True))
