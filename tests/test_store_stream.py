@@ -113,12 +113,27 @@ def test_duplicate_whose_first_line_is_in_an_earlier_chunk(engine, tmp_path):
 
 def test_duplicate_of_a_row_found_unchanged_is_still_a_duplicate(engine, tmp_path):
     """The first P0 matches the stored row (not rewritten, its batch stays the old one): the second is found all
-    the same, because the rows met are kept in a temporary table, not looked up in the motors table."""
+    the same, because a row left unchanged is kept in a temporary table (a written one is found by its batch)."""
     _import(engine, _csv(tmp_path / "m.csv", ["P0", "P1"]))
     path = _csv(tmp_path / "m.csv", ["P0", "P1", "P2", "P3", "P0"])
     with pytest.raises(CatalogError, match=r"^m\.csv line 6, column 'part_number': value 'P0' duplicates .* line 2;"):
         _import(engine, path)
     assert sorted(_motors(engine)) == ["P0", "P1"] and _batches(engine) == 1
+
+
+def test_duplicate_of_an_updated_or_inserted_row_is_found_by_its_batch_and_line(engine, tmp_path):
+    """P0 updated (new voltage) on line 2, P1 unchanged on line 3, P4 new on line 4; each repeated in a later
+    chunk is a duplicate of its own first line, whether that line updated, kept or inserted the stored row."""
+    _import(engine, _csv(tmp_path / "m.csv", ["P0", "P1"]))
+    path = _csv(tmp_path / "m.csv", ["P0", "P1", "P4", "P5", "P4", "P1", "P0", "P6"], bad={"P0": "12"})
+    with pytest.raises(CatalogError, match=r"^m\.csv line 6, column 'part_number': value 'P4' duplicates .* line 4;"):
+        _import(engine, path)
+    assert _motors(engine) == {"P0": (24.0, 2), "P1": (24.0, 3)} and _batches(engine) == 1
+    sheet, res = _import(engine, path, "skip")
+    assert [(r.line, r.value, r.reason.split(";")[0][-6:]) for r in sheet.rejected] == [
+        (6, "P4", "line 4"), (7, "P1", "line 3"), (8, "P0", "line 2")]  # fmt: skip
+    assert (res.inserted, res.updated, res.unchanged, res.rejected) == (3, 1, 1, 3)
+    assert _motors(engine) == {"P0": (12.0, 2), "P1": (24.0, 3), "P4": (24.0, 4), "P5": (24.0, 5), "P6": (24.0, 9)}
 
 
 def test_earliest_bad_row_is_reported_first(engine, tmp_path):

@@ -2,6 +2,11 @@
 
 A :class:`~motorsel.catalog.records.SeenIndex` in bounded memory whatever the file size: the importer asks it,
 a chunk at a time, whether a vendor + part number, row key or motor key was already given by an earlier line.
+
+:class:`WrittenOrSeen` spares the table most of that work for motors and gearheads: a vendor + part number that an
+earlier line of the file inserted or updated is in the motors (gearheads) table already, with this file's batch
+and that line, and the importer fetches each chunk's stored rows anyway; only the lines whose stored row was
+left unchanged (not written) go to the temporary table.
 """
 
 from __future__ import annotations
@@ -72,3 +77,36 @@ class SeenTable:
         from sqlalchemy import text
 
         self.conn.execute(text(f"DROP TABLE {self.NAME}"))
+
+
+class WrittenOrSeen:
+    """A :class:`~motorsel.catalog.records.SeenIndex` of one chunk's motors or gearheads: a vendor + part number was
+    met on an earlier line when :meth:`written` says that line wrote its stored row, or when :meth:`kept` put it in
+    ``table`` (its stored row was the same, nothing was written); row keys and motor keys are all in ``table``."""
+
+    def __init__(self, table: SeenTable) -> None:
+        self.table = table
+        self._written: dict[tuple[str, str], int] = {}
+        self._kept = 0  # vendor + part numbers in the table
+
+    def written(self, first_lines: dict[tuple[str, str], int]) -> None:
+        """The vendor + part numbers of the chunk's stored rows that this file wrote, with the line that did."""
+        self._written = first_lines
+
+    def kept(self, first_lines: dict[tuple[str, str], int]) -> None:
+        """Remember vendor + part numbers whose stored row an earlier line left unchanged."""
+        self._kept += len(first_lines)
+        self.table.add("p", first_lines)
+
+    def lines(self, kind: str, idents: list[tuple[str, str]]) -> dict[tuple[str, str], int]:
+        if kind != "p":
+            return self.table.lines(kind, idents)
+        written = self._written
+        out = {i: written[i] for i in idents if i in written}
+        if self._kept:
+            out.update(self.table.lines("p", [i for i in idents if i not in out]))
+        return out
+
+    def add(self, kind: str, first_lines: dict[tuple[str, str], int]) -> None:
+        if kind != "p":  # a vendor + part number is remembered by the row written, or by kept()
+            self.table.add(kind, first_lines)

@@ -20,9 +20,10 @@
 Memory and time stay bounded whatever the file size: the rows come from a :class:`~motorsel.catalog.records.RowSource`
 a chunk at a time (a streamed :class:`~motorsel.catalog.parse.Datasheet`, or a :class:`ParsedFile` in memory);
 each chunk's stored rows are fetched by vendor + part number (the unique index), never every stored row of
-the vendor; a second row of the same vendor + part number in one file is found in a temporary table of the
-identities met so far (:class:`motorsel.catalog.seen.SeenTable`).  Compatibility lists are stored by
-:mod:`motorsel.catalog.store_compat`.
+the vendor; a second row of the same vendor + part number in one file is found among those stored rows (an
+earlier line of the file wrote it: its batch and line) or, when the earlier line left its stored row unchanged,
+in a temporary table of the identities met so far (:class:`motorsel.catalog.seen.WrittenOrSeen`, row keys all
+there).  Compatibility lists are stored by :mod:`motorsel.catalog.store_compat`.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS
 from motorsel.catalog.provenance import SourcesText, compact_sources, encode_raw, expand_sources
 from motorsel.catalog.provenance import dumps as _dumps
 from motorsel.catalog.records import StoreResult
-from motorsel.catalog.seen import SeenTable, batched
+from motorsel.catalog.seen import SeenTable, WrittenOrSeen, batched
 
 if TYPE_CHECKING:
     from sqlalchemy.engine import Connection, Engine
@@ -416,20 +417,24 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
     insert = _insert_sql(conn, table, insert_names)
     sources = SourcesText(file_name)
 
+    seen = WrittenOrSeen(index)
     for chunk in parsed.chunks(CHUNK_ROWS):
-        records: list[Record] = parsed.drop_duplicates(chunk, index)
-        # the stored rows of this chunk only, by vendor + part number (the unique index)
+        # the stored rows of this chunk only, by vendor + part number (the unique index); one this file wrote
+        # makes the row a second one of its vendor + part number
         existing: dict[tuple[str, str], dict[str, Any]] = {}
         by_vendor: dict[str, list[str]] = {}
-        for rec in records:
+        for rec in chunk:
             by_vendor.setdefault(rec.vendor, []).append(rec.part_number)
         for vendor, parts in by_vendor.items():
             for part in batched(parts, 500):
                 sel = select(*selected).where(table.c.vendor == vendor, table.c.part_number.in_(part))
                 for row in conn.execute(sel).mappings():
                     existing[(row["vendor"], row["part_number"])] = dict(row)
+        seen.written({ident: old["line"] for ident, old in existing.items() if old["batch_id"] == batch_id})
+        records: list[Record] = parsed.drop_duplicates(chunk, seen)
         inserts: list[tuple] = []
         updates: list[dict[str, Any]] = []
+        kept: dict[tuple[str, str], int] = {}
         for rec in records:
             old = existing.get((rec.vendor, rec.part_number))
             if old is None:
@@ -439,8 +444,11 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
             row = _row_to_store(rec, old, columns, file_name, batch_id, is_motor, result)
             if row is None:
                 result.unchanged += 1
+                kept[(rec.vendor, rec.part_number)] = rec.line
             else:
                 updates.append(row)
+        if kept:
+            seen.kept(kept)
         if inserts:
             conn.exec_driver_sql(insert, inserts)
         if updates:
