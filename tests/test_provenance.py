@@ -5,6 +5,7 @@ versions 1 and 2) too.  Run on SQLite and PostgreSQL."""
 from __future__ import annotations
 
 import json
+import math
 
 import pytest
 from catalog_db_helpers import backend_params, ec90, fv, make_url_for, parsed
@@ -15,8 +16,9 @@ from motorsel.catalog.browse import show_row
 from motorsel.catalog.locate import bundled_files
 from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS, ImportBatch, Motor
 from motorsel.catalog.parse import parse_file
-from motorsel.catalog.provenance import SourcesText, compact_sources, expand_sources
-from motorsel.catalog.store import _check_dicts, _new_row, _record_row, store_parsed
+from motorsel.catalog.provenance import SourcesText, compact_sources, dumps, expand_sources
+from motorsel.catalog.records import CheckResult
+from motorsel.catalog.store import _check_dicts, _checks_json, _new_row, _record_row, store_parsed
 
 FULL = {
     "stall_torque": {"raw": "14600", "unit": "mNm", "column": "Stall torque [mNm]", "derived": False, "note": "",
@@ -77,9 +79,23 @@ def test_rows_written_directly_are_the_compact_layout_of_the_full_provenance(pat
         assert expand_sources(stored) == full
         assert list(row[: len(columns)]) == [values[c] for c in columns]
         assert json.loads(row[-3 - n_extra]) == sorted(k for k, s in full.items() if s["derived"])
-        assert json.loads(row[-1 - n_extra]) == rec.extra
+        assert json.loads(row[-1 - n_extra]) == rec.extra and row[-1 - n_extra] == dumps(rec.extra)
         if pf.table == "motor":
             assert json.loads(row[-2]) == _check_dicts(rec.checks) and row[-1] is rec.flagged
+            assert row[-2] == dumps(_check_dicts(rec.checks))  # the same bytes as the JSON encoder's
+
+
+def test_checks_and_extra_text_are_the_json_encoders_for_any_number():
+    """Numbers a stored row may hold (NaN, infinities, -0.0, tiny and huge ones, None) and text needing escapes."""
+    numbers = [
+        (math.nan, math.inf, -math.inf, None),
+        (-0.0, 5e-324, 1.7976931348623157e308, True),
+        (None, 0.1, 1 / 3, False),
+    ]
+    checks = [CheckResult("power", v, e, r, p, 'ok "quoted" \u00b5\n') for v, e, r, p in numbers]
+    assert _checks_json(checks) == dumps(_check_dicts(checks))
+    extra = {"Ambient temperature [\u00b0C]": "-40...+100 \u00b0C", 'a "b"': "\u20ac1\t", "": ""}
+    assert SourcesText("f.csv").extra(extra) == dumps(extra) and SourcesText("f.csv").extra({}) == "{}"
 
 
 @pytest.fixture(params=backend_params())

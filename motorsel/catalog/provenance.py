@@ -83,12 +83,14 @@ class SourcesText:
     """The layout-2 JSON text of new rows of one file, written directly: the fragments of a field entry that
     are the same on every row (unit, column, derived, note) are serialised once, only the raw text per row.
 
-    ``json.loads(text(line, entries))`` equals :func:`compact_sources` of the same entries (a test checks it).
+    ``json.loads(text(line, entries))`` equals :func:`compact_sources` of the same entries, :meth:`extra` is
+    :data:`dumps` to the byte (tests check both).
     """
 
     def __init__(self, file: str) -> None:
         self._head = f'{{"v":{LAYOUT},"file":{_enc(file)},"line":'
         self.cache: dict[tuple[str, str, str, bool, str], tuple[str, str, str]] = {}
+        self._extra_keys: dict[str, str] = {}
 
     def fragments(self, name: str, unit: str, column: str, derived: bool, note: str) -> tuple[str, str, str]:
         """(before the raw text, after it, the whole entry when raw is empty) of one field entry."""
@@ -104,6 +106,17 @@ class SourcesText:
     def text(self, line: int, entries: list[str]) -> str:
         """The whole ``sources`` text from entries built with :meth:`fragments` and :data:`encode_raw`."""
         return self._head + str(line) + ',"fields":{' + ",".join(entries) + "}}"
+
+    def extra(self, extra: dict[str, str]) -> str:
+        """``dumps(extra)`` of a row's unmapped cells (column -> text), the column names' JSON made once a file."""
+        keys = self._extra_keys
+        parts = []
+        for column, cell in extra.items():
+            key = keys.get(column)
+            if key is None:
+                key = keys[column] = _enc(column) + ":"
+            parts.append(key + (_enc(cell) if type(cell) is str else _dumps(cell)))
+        return "{" + ",".join(parts) + "}"
 
 
 #: a raw cell text as a JSON string (what ``json.dumps`` writes for a str)

@@ -259,25 +259,22 @@ def _check_dicts(checks: list[CheckResult]) -> list[dict[str, Any]]:
              "message": c.message} for c in checks]  # fmt: skip
 
 
-def _json_number(v: float | None) -> str:
-    if v is None:
-        return "null"
-    if v != v or v in (_INF, -_INF):
-        return _dumps(v)  # NaN, Infinity as json.dumps writes them
-    return repr(v)
-
-
-_INF = float("inf")
 _JSON_BOOL = {None: "null", True: "true", False: "false"}
 
 
 def _checks_json(checks: list[CheckResult]) -> str:
-    """``_dumps(_check_dicts(checks))``, written directly (the float fields' text is all the work)."""
-    return "[" + ",".join(
-        f'{{"name":{encode_raw(c.name)},"value":{_json_number(c.value)},"expected":{_json_number(c.expected)},'
-        f'"ratio":{_json_number(c.ratio)},"passed":{_JSON_BOOL[c.passed]},"message":{encode_raw(c.message)}}}'
-        for c in checks
-    ) + "]"
+    """``_dumps(_check_dicts(checks))``, written directly (the float fields' text is all the work): a finite
+    number as its ``repr`` (``v - v == 0.0`` only for a finite one), NaN and infinities as ``json.dumps`` does."""
+    out = []
+    for c in checks:
+        v, e, r = c.value, c.expected, c.ratio
+        out.append(
+            f'{{"name":{encode_raw(c.name)},"value":{"null" if v is None else repr(v) if v - v == 0.0 else _dumps(v)},'
+            f'"expected":{"null" if e is None else repr(e) if e - e == 0.0 else _dumps(e)},'
+            f'"ratio":{"null" if r is None else repr(r) if r - r == 0.0 else _dumps(r)},'
+            f'"passed":{_JSON_BOOL[c.passed]},"message":{encode_raw(c.message)}}}'
+        )
+    return "[" + ",".join(out) + "]"
 
 
 def _record_row(rec: Record, columns: tuple[str, ...], file_name: str) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -389,7 +386,8 @@ def _new_row(
             entries.append(before + encode(fv.raw) + after if fv.raw else empty)
             if fv.derived:
                 derived.append(name)
-    values += [batch_id, rec.line, rec.key, _dumps(sorted(derived)), sources.text(rec.line, entries), _dumps(rec.extra)]
+    values += [batch_id, rec.line, rec.key, _dumps(sorted(derived)), sources.text(rec.line, entries)]
+    values.append(sources.extra(rec.extra))
     if is_motor:
         values += [_checks_json(rec.checks), rec.flagged]
     return tuple(values)
