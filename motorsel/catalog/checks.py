@@ -89,9 +89,11 @@ def run_checks(fields: dict[str, FieldValue]) -> list[CheckResult]:
     else:
         value = k_t * speed if None not in (k_t, speed) else None
         out.append(_result("back_emf", value, voltage, "k_t*N_m_inf / V"))
-    for result in out:
-        for attr in ("value", "expected", "ratio"):
-            v = getattr(result, attr)
-            if v is not None and not math.isfinite(v):
-                setattr(result, attr, None)
+    for result in out:  # (v - v is 0.0 exactly for a finite v: NaN for NaN and the infinities)
+        if result.value is not None and result.value - result.value != 0.0:
+            result.value = None
+        if result.expected is not None and result.expected - result.expected != 0.0:
+            result.expected = None
+        if result.ratio is not None and result.ratio - result.ratio != 0.0:
+            result.ratio = None
     return out

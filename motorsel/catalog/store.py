@@ -370,20 +370,20 @@ def _new_row(
     values: list[Any] = []
     entries: list[str] = []
     derived: list[str] = []
-    cache, fragments, encode = sources.cache, sources.fragments, encode_raw
-    for name in columns:
-        fv = fields.get(name)
+    cached, fragments, encode = sources.cache.get, sources.fragments, encode_raw
+    value, entry = values.append, entries.append
+    for name, fv in zip(columns, map(fields.get, columns), strict=True):
         if fv is None:
-            values.append(None)
+            value(None)
             continue
         v = fv.value
         if v != v:  # NaN never stored: "not given"
             v = None
-        values.append(v)
+        value(v)
         if v is not None:
             key = (name, fv.unit, fv.column, fv.derived, fv.note)
-            before, after, empty = cache.get(key) or fragments(*key)
-            entries.append(before + encode(fv.raw) + after if fv.raw else empty)
+            before, after, empty = cached(key) or fragments(*key)
+            entry(before + encode(fv.raw) + after if fv.raw else empty)
             if fv.derived:
                 derived.append(name)
     values += [batch_id, rec.line, rec.key, _dumps(sorted(derived)), sources.text(rec.line, entries)]
