@@ -70,3 +70,51 @@ def test_a_cell_text_read_before_reads_the_same_and_a_bad_one_is_refused_each_ti
     assert kinds[:2] == kinds[2:] and kinds[0] in ("dc", "bldc")
     prices = [r.value("price") for r in pf.records]
     assert prices[:2] == prices[2:] and all(isinstance(p, float) for p in prices)
+
+
+def test_a_column_read_at_once_accepts_exactly_the_plain_numbers():
+    """columnar._plain_numbers (float() over the column, no '_' and no 'n'/'N') against the per-cell NUMBER test,
+    on random texts of number characters, the words float() also reads, and other digits."""
+    import random
+
+    from motorsel.catalog.cells import NUMBER
+    from motorsel.catalog.columnar import _plain_numbers
+
+    rng = random.Random(11)
+    alphabet = "0123456789.eE+-_nNiIaAfFtTyY \u0663\u2212xX"
+    texts = ["1_0", "inf", "-Infinity", "nan", "NaN", "0x10", "1e", ".", "+.5e-3", "5.", "\u0663.\u0665", "1e400"]
+    texts += ["".join(rng.choice(alphabet) for _ in range(rng.randint(1, 7))).strip() for _ in range(30_000)]
+    for text in filter(None, texts):
+        assert (_plain_numbers([text]) is not None) == bool(NUMBER.match(text)), text
+    assert _plain_numbers(["1", "2.5", "1e3"]) == [1.0, 2.5, 1000.0] and _plain_numbers(["1", "x"]) is None
+
+
+def test_a_chunk_read_column_by_column_gives_the_records_of_a_row_read_alone(tmp_path):
+    """Every row of a chunk with odd cells (not given, out of range, zero, a word, padding) reads the same through
+    the columnar values as through row_record alone: the same fields, or the same error."""
+    from motorsel.catalog.cells import RowError
+    from motorsel.catalog.columnar import fast_values
+    from motorsel.catalog.rows import read_row, row_record
+
+    lines = MAXON.read_text(encoding="utf-8").splitlines(keepends=True)
+    header = next(iter(csv.reader([lines[0]])))
+    rows = [list(r) for r in csv.reader(lines[1:41])]
+    voltage, inertia = header.index("Nominal voltage [V]"), header.index("Rotor inertia [gcm²]")
+    for k, cell in enumerate(["", "On request", " 12 ", "-5", "0", "1e400", "abc", "1_0", "\u0663", "5."]):
+        rows[k][voltage], rows[k + 10][inertia] = cell, cell
+    rows[30] = rows[30][:-1]
+    sheet = open_datasheet(MAXON)
+    cols = sheet._cols
+    values = fast_values(cols, rows)
+    assert sum(v is not None for v in values[39]) >= 15  # the plain rows took the column path
+
+    def read(reader):
+        try:
+            rec, aux = reader()
+        except RowError as err:
+            return ("error", err.column, err.value, err.reason)
+        return ({k: (repr(v.value), v.raw, v.unit, v.column, v.note) for k, v in rec.fields.items()}, aux, rec.extra)
+
+    for k, row in enumerate(rows):
+        alone = read(lambda: row_record(cols, k + 2, row))  # noqa: B023
+        assert read(lambda: read_row(cols, k + 2, row, values[k], False)) == alone, k  # noqa: B023
