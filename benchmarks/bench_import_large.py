@@ -18,23 +18,33 @@ Scenarios:
    against the same import into an empty database (the old code read every stored maxon row).
 
 Measured on the 2-core development machine shared with other jobs (so +-50 %), maxon rows, 77 MB, 200,000 rows,
-the import pinned to one core (``taskset -c 0``):
+the import pinned to one core (``taskset``).  The last two columns were measured back to back on the same
+machine, the old and the new code one after the other under the same load (load average 2.5-2.9: another
+job shared the cores, which is why the wall times exceed the CPU times; the same old code took 27.8 s wall,
+27.0 s CPU on the quiet machine just before; "(2x)": against the same file into an empty database):
 
-==========================================  ===================  ==========================  =======================
-                                            before (parse_file)  streamed, chunks            compact sources, tuples
-==========================================  ===================  ==========================  =======================
-large import, wall                          81 s                 61-72 s (56-65 s CPU)       27-28.5 s (26-28 s CPU)
-large import, peak RSS                      5,465 MB             100 MB                      140 MB
-database size                                                    1,247 MB                    839 MB
-re-import of the unchanged file             27.4 s               1.2-3.5 s (not parsed)      1.5-2.1 s
-641-row maxon file into the full database   27.9 s (25x empty)   1.2-3.5 s (1.1-3x empty)    1.4-1.5 s (1.5x empty)
-==========================================  ===================  ==========================  =======================
+=========================  ============  ================  ==================  ==================
+                           parse_file    streamed, chunks  compact sources     columnar numbers
+=========================  ============  ================  ==================  ==================
+large import, wall         81 s          61-72 s           27.8-40 s           29.5-34 s
+large import, CPU                        56-65 s           27-29 s             24 s
+large import, peak RSS     5,465 MB      100 MB            123-140 MB          104 MB
+database size                            1,247 MB          839 MB              839 MB (same rows)
+re-import, unchanged file  27.4 s        1.2-3.5 s         1.2-2.1 s           1.7 s
+641-row file into full db  27.9 s (25x)  1.2-3.5 s (1-3x)  1.1-1.5 s (1.5-2x)  1.1-1.7 s (1.2-2x)
+=========================  ============  ================  ==================  ==================
 
-The < 10 s target is still not met.  Per row (process time, 200,000 rows): parsing ~55 us (20 numeric cells
-through the fast path ~13 us, the rest of ``row_record`` ~15 us, derivations and checks ~7 us, CSV reading
-~5 us), serialising the row (sources, checks, extra JSON) ~27 us, the SQLite inserts (motors and the
-duplicate index, 4.2 KB a row) ~20 us, the duplicate and stored-row lookups ~15 us.  The next step would be
-a columnar parse of each chunk and per-file (not per-row) column and unit text (a schema change).
+The < 10 s target is still not met (18 % less CPU than the old code under the same load, not the 3x needed). The
+last step: the plain number columns of each 500-row chunk are converted at once (``motorsel.catalog.columnar``:
+``float`` over the column, the range by its minimum and maximum), the chunk's cells are checked for control
+characters in one pass, a second row of a vendor + part number is found by the stored row the earlier line wrote
+(no temporary table for new rows), and the checks and unmapped-cells JSON are written directly. Per row (20,000
+rows, rough: the machine was partly loaded): CSV reading ~4.5 us, the number columns ~5 us, control characters ~2.5
+us, ``read_row`` ~13-18 us (most of it creating one ``FieldValue`` per field: ~24 Python objects a row),
+derivations and checks ~7.5 us, serialising the row ~20-30 us, the SQLite inserts (4.2 KB a row) ~15-20 us, the
+stored-row lookups ~3 us. What is left is Python work per field object; the next steps would be records without a
+per-field object (columns of a chunk end to end: parse, derive, check, serialise) and per-file (not per-row) column
+and unit text in ``sources`` (a schema change: half the bytes written).
 
 Prints figures, asserts nothing, is never run by the tests.  Run:
 ``python benchmarks/bench_import_large.py [--rows 200000] [--keep DIR]``.
