@@ -20,9 +20,10 @@
 Memory and time stay bounded whatever the file size: the rows come from a :class:`~motorsel.catalog.records.RowSource`
 a chunk at a time (a streamed :class:`~motorsel.catalog.parse.Datasheet`, or a :class:`ParsedFile` in memory);
 each chunk's stored rows are fetched by vendor + part number (the unique index), never every stored row of
-the vendor; a second row of the same vendor + part number in one file is found in a temporary table of the
-identities met so far (:class:`motorsel.catalog.seen.SeenTable`).  Compatibility lists are stored by
-:mod:`motorsel.catalog.store_compat`.
+the vendor; a second row of the same vendor + part number in one file is found among those stored rows (an
+earlier line of the file wrote it: its batch and line) or, when the earlier line left its stored row unchanged,
+in a temporary table of the identities met so far (:class:`motorsel.catalog.seen.WrittenOrSeen`, row keys all
+there).  Compatibility lists are stored by :mod:`motorsel.catalog.store_compat`.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS
 from motorsel.catalog.provenance import SourcesText, compact_sources, encode_raw, expand_sources
 from motorsel.catalog.provenance import dumps as _dumps
 from motorsel.catalog.records import StoreResult
-from motorsel.catalog.seen import SeenTable, batched
+from motorsel.catalog.seen import SeenTable, WrittenOrSeen, batched
 
 if TYPE_CHECKING:
     from sqlalchemy.engine import Connection, Engine
@@ -258,25 +259,22 @@ def _check_dicts(checks: list[CheckResult]) -> list[dict[str, Any]]:
              "message": c.message} for c in checks]  # fmt: skip
 
 
-def _json_number(v: float | None) -> str:
-    if v is None:
-        return "null"
-    if v != v or v in (_INF, -_INF):
-        return _dumps(v)  # NaN, Infinity as json.dumps writes them
-    return repr(v)
-
-
-_INF = float("inf")
 _JSON_BOOL = {None: "null", True: "true", False: "false"}
 
 
 def _checks_json(checks: list[CheckResult]) -> str:
-    """``_dumps(_check_dicts(checks))``, written directly (the float fields' text is all the work)."""
-    return "[" + ",".join(
-        f'{{"name":{encode_raw(c.name)},"value":{_json_number(c.value)},"expected":{_json_number(c.expected)},'
-        f'"ratio":{_json_number(c.ratio)},"passed":{_JSON_BOOL[c.passed]},"message":{encode_raw(c.message)}}}'
-        for c in checks
-    ) + "]"
+    """``_dumps(_check_dicts(checks))``, written directly (the float fields' text is all the work): a finite
+    number as its ``repr`` (``v - v == 0.0`` only for a finite one), NaN and infinities as ``json.dumps`` does."""
+    out = []
+    for c in checks:
+        v, e, r = c.value, c.expected, c.ratio
+        out.append(
+            f'{{"name":{encode_raw(c.name)},"value":{"null" if v is None else repr(v) if v - v == 0.0 else _dumps(v)},'
+            f'"expected":{"null" if e is None else repr(e) if e - e == 0.0 else _dumps(e)},'
+            f'"ratio":{"null" if r is None else repr(r) if r - r == 0.0 else _dumps(r)},'
+            f'"passed":{_JSON_BOOL[c.passed]},"message":{encode_raw(c.message)}}}'
+        )
+    return "[" + ",".join(out) + "]"
 
 
 def _record_row(rec: Record, columns: tuple[str, ...], file_name: str) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -372,23 +370,24 @@ def _new_row(
     values: list[Any] = []
     entries: list[str] = []
     derived: list[str] = []
-    cache, fragments, encode = sources.cache, sources.fragments, encode_raw
-    for name in columns:
-        fv = fields.get(name)
+    cached, fragments, encode = sources.cache.get, sources.fragments, encode_raw
+    value, entry = values.append, entries.append
+    for name, fv in zip(columns, map(fields.get, columns), strict=True):
         if fv is None:
-            values.append(None)
+            value(None)
             continue
         v = fv.value
         if v != v:  # NaN never stored: "not given"
             v = None
-        values.append(v)
+        value(v)
         if v is not None:
             key = (name, fv.unit, fv.column, fv.derived, fv.note)
-            before, after, empty = cache.get(key) or fragments(*key)
-            entries.append(before + encode(fv.raw) + after if fv.raw else empty)
+            before, after, empty = cached(key) or fragments(*key)
+            entry(before + encode(fv.raw) + after if fv.raw else empty)
             if fv.derived:
                 derived.append(name)
-    values += [batch_id, rec.line, rec.key, _dumps(sorted(derived)), sources.text(rec.line, entries), _dumps(rec.extra)]
+    values += [batch_id, rec.line, rec.key, _dumps(sorted(derived)), sources.text(rec.line, entries)]
+    values.append(sources.extra(rec.extra))
     if is_motor:
         values += [_checks_json(rec.checks), rec.flagged]
     return tuple(values)
@@ -416,20 +415,24 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
     insert = _insert_sql(conn, table, insert_names)
     sources = SourcesText(file_name)
 
+    seen = WrittenOrSeen(index)
     for chunk in parsed.chunks(CHUNK_ROWS):
-        records: list[Record] = parsed.drop_duplicates(chunk, index)
-        # the stored rows of this chunk only, by vendor + part number (the unique index)
+        # the stored rows of this chunk only, by vendor + part number (the unique index); one this file wrote
+        # makes the row a second one of its vendor + part number
         existing: dict[tuple[str, str], dict[str, Any]] = {}
         by_vendor: dict[str, list[str]] = {}
-        for rec in records:
+        for rec in chunk:
             by_vendor.setdefault(rec.vendor, []).append(rec.part_number)
         for vendor, parts in by_vendor.items():
             for part in batched(parts, 500):
                 sel = select(*selected).where(table.c.vendor == vendor, table.c.part_number.in_(part))
                 for row in conn.execute(sel).mappings():
                     existing[(row["vendor"], row["part_number"])] = dict(row)
+        seen.written({ident: old["line"] for ident, old in existing.items() if old["batch_id"] == batch_id})
+        records: list[Record] = parsed.drop_duplicates(chunk, seen)
         inserts: list[tuple] = []
         updates: list[dict[str, Any]] = []
+        kept: dict[tuple[str, str], int] = {}
         for rec in records:
             old = existing.get((rec.vendor, rec.part_number))
             if old is None:
@@ -439,8 +442,11 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
             row = _row_to_store(rec, old, columns, file_name, batch_id, is_motor, result)
             if row is None:
                 result.unchanged += 1
+                kept[(rec.vendor, rec.part_number)] = rec.line
             else:
                 updates.append(row)
+        if kept:
+            seen.kept(kept)
         if inserts:
             conn.exec_driver_sql(insert, inserts)
         if updates:
