@@ -241,6 +241,16 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
     return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
 
 
+def resistance_factor(res: EngineResult, catalog: CatalogArrays) -> FloatArray:
+    """Per candidate of ``res = evaluate(move, catalog)``: the winding resistance its move was solved at over the
+    datasheet's ``R_25`` (1 cold, or where the candidate has no move), to solve it again the same way
+    (:func:`motorsel.core.engine_axis.solved_moves`)."""
+    r25 = _motor_column(catalog, res.motor_index, "terminal_resistance")
+    r_w = res.ratings.winding_resistance if res.ratings is not None else np.zeros(len(res))
+    ok = (r_w > 0.0) & np.isfinite(r25) & (r25 > 0.0)
+    return np.where(ok, r_w / np.where(ok, r25, 1.0), 1.0)
+
+
 def _motor_column(catalog: CatalogArrays, motor_index: np.ndarray, name: str) -> FloatArray:
     m = catalog.motors
     return np.asarray(getattr(m, name), dtype=np.float64)[motor_index] if len(m) else np.zeros(len(motor_index))
@@ -347,4 +357,5 @@ __all__ = [
     "check_range",
     "evaluate",
     "other_moves",
+    "resistance_factor",
 ]

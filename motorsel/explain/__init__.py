@@ -395,11 +395,12 @@ def explain(
     if axis:
         return _explain_axis(request, cspec, coupling, one, res, cand, motor, samples, bool(arrays.motors.flagged[mi]))
     d = _derived(cspec, motor, cand, gh)
+    warm = _at_winding(motor, float(eng.resistance_factor(res, one)[0]))  # the motor the move was solved for
     curves = {
-        "move": move_curves(cspec, motor, cand, samples),
+        "move": move_curves(cspec, warm, cand, samples),
     }
-    curves["speed_torque"] = speed_torque_curves(cspec, motor, cand, curves["move"])
-    curves["ratio_sweep"] = ratio_sweep(cspec, arrays, mi, cand, motor, samples)
+    curves["speed_torque"] = speed_torque_curves(cspec, warm, cand, curves["move"])
+    curves["ratio_sweep"] = ratio_sweep(cspec, arrays, mi, cand, warm, samples)
     curves["series_sweep"] = series_sweep(cspec, one, coupling.kind, cand)
     curves["fig3"] = fig3_position(cand)
     phases = _phases(cspec, cand, d, curves["move"])
@@ -423,6 +424,15 @@ def explain(
         notes=notes,
         profiles=compare(cspec, one, res),
     )
+
+
+def _at_winding(motor: dict[str, Any], factor: float) -> dict[str, Any]:
+    """``motor`` with the winding at ``factor`` times its ``R_25`` (the warm winding the engine solved the move
+    at: the same ``k_t``, ``k_e`` and no-load speed, the stall torque ``k_t V_n / R``), for the curves."""
+    v = dict(motor["values"])
+    v["terminal_resistance"] = v["terminal_resistance"] * factor
+    v["stall_torque"] = v["stall_torque"] / factor
+    return {**motor, "values": v}
 
 
 def _explain_axis(

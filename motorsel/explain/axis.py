@@ -124,7 +124,7 @@ def axis_parts(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult, ca
     ``one`` (evaluated by the engine as ``res``, ``cand`` its ``rank`` record)."""
     ax = spec.axis
     assert ax is not None
-    valid, moves = solved_moves(spec, one, res.gear_ratio, res.rho)
+    valid, moves = solved_moves(spec, one, res.gear_ratio, res.rho, eng.resistance_factor(res, one))
     v = motor["values"]
     derived: dict[str, Any] = {
         "T_m": cand["T_m"],

@@ -63,7 +63,7 @@ def compare(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult) -> di
     the move cannot be made within the supply; None for any value that is not finite).  Empty where the candidate
     has no move."""
     aspec = eng.as_axis(spec)
-    valid, moves = solved_moves(aspec, one, res.gear_ratio, res.rho)
+    valid, moves = solved_moves(aspec, one, res.gear_ratio, res.rho, eng.resistance_factor(res, one))
     if valid.size == 0:
         return {}
     direction, sm = next(iter(moves.items()))
