@@ -42,12 +42,18 @@ def _labelled(ax):
 
 def _style(ln) -> tuple:
     """What tells a line from another in greyscale: marker and dash pattern (the named style is not enough:
-    matplotlib calls every custom dash pattern "--")."""
+    matplotlib calls every custom dash pattern "--"); a filled range by its hatch and its grey (luminance)."""
+    if not hasattr(ln, "get_marker"):  # a filled range (a Polygon)
+        r, g, b, a = ln.get_facecolor()
+        return ("fill", ln.get_hatch(), round(a * (0.299 * r + 0.587 * g + 0.114 * b) + (1 - a), 2))
     return (ln.get_marker(), ln.get_linestyle(), tuple(ln._dash_pattern[1] or ()))
 
 
 def _inside(ax, ln) -> bool:
-    """Some point of ``ln`` within the frame (display space: an axhline's x is in axes units)."""
+    """Some point of ``ln`` within the frame (display space: an axhline's x is in axes units); a filled range:
+    some of its area."""
+    if not hasattr(ln, "get_xdata"):
+        return bool(ln.get_path().transformed(ln.get_transform()).intersects_bbox(ax.get_window_extent(), filled=True))
     x, y = np.asarray(ln.get_xdata(), dtype=float), np.asarray(ln.get_ydata(), dtype=float)
     xa = ln.get_transform().transform(np.column_stack([x, y]))
     box = ax.get_window_extent()

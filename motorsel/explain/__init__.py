@@ -32,6 +32,7 @@ import numpy as np
 from motorsel.core import engine as eng
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.errors import CatalogError, InputError
+from motorsel.explain import plane
 from motorsel.explain.axis import AXIS_ASSUMPTIONS, axis_parts
 from motorsel.explain.compare import compare
 from motorsel.explain.curves import (
@@ -138,6 +139,9 @@ class Explanation:
     axis: dict[str, Any] = field(default_factory=dict)
     profiles: dict[str, Any] = field(default_factory=dict)
     """The optimal move beside a trapezoid and a triangle (:func:`motorsel.explain.compare.compare`)."""
+    operating_points: list[dict[str, Any]] = field(default_factory=list)
+    """The table under picture 2: peak torque, RMS torque, peak speed, holding torque and the continuous torque
+    at the ambient, each with its limit and utilisation (:func:`motorsel.explain.plane.operating_points`)."""
 
     @property
     def move(self) -> eng.MoveSpec:
@@ -176,6 +180,7 @@ class Explanation:
                 "notes": list(self.notes),
                 **axis,
                 "profiles": self.profiles,
+                "operating_points": self.operating_points,
                 "curves": self.curves,
             }
         )
@@ -404,6 +409,8 @@ def explain(
     curves["fig3"] = fig3_position(cand)
     phases = _phases(cspec, cand, d, curves["move"])
     limits = _limits(cand, res)
+    points = plane.add(curves["speed_torque"], limits, spec=cspec, motors=one.motors, cand=cand, k_t=d["k_t"],
+                       k_e=d["k_e"], travel=cand["gear_ratio"] * cspec.distance, holding_torque=0.0)  # fmt: skip
     general = general_moves(cspec, cand, motor, one)
     direct = direct_drive(request, arrays, mi, closest)
     notes = []
@@ -422,6 +429,7 @@ def explain(
         curves=curves,
         notes=notes,
         profiles=compare(cspec, one, res),
+        operating_points=points,
     )
 
 
@@ -440,6 +448,14 @@ def _explain_axis(
     parts = axis_parts(cspec, one, res, cand, motor, samples)
     parts["axis"]["ratio_range"] = [request.spec.ratio_min, request.spec.ratio_max]  # the move file's, not --ratio
     notes = list(parts["notes"])
+    limits = _limits(cand, res)
+    points = []
+    if parts["curves"]:  # the motor's travel per move, and the largest holding torque over the directions
+        d, ph = parts["derived"], parts["phases"]
+        travel = parts["axis"]["motor_per_load"] * cspec.distance
+        hold = max(abs(p["holding_torque"]) for p in ph.values())
+        points = plane.add(parts["curves"]["speed_torque"], limits, spec=cspec, motors=one.motors, cand=cand,
+                           k_t=d["k_t"], k_e=d["k_e"], travel=travel, holding_torque=hold)  # fmt: skip
     if flagged:
         notes.append("This motor is flagged by a catalogue consistency check; rank leaves it out by default.")
     return Explanation(
@@ -449,7 +465,7 @@ def _explain_axis(
         candidate=cand,
         derived=parts["derived"],
         phases=parts["phases"],
-        limits=_limits(cand, res),
+        limits=limits,
         general={},
         direct={},
         curves=parts["curves"],
@@ -457,6 +473,7 @@ def _explain_axis(
         notes=notes,
         axis=parts["axis"],
         profiles=compare(cspec, one, res),
+        operating_points=points,
     )
 
 

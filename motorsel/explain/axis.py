@@ -175,19 +175,14 @@ def axis_parts(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult, ca
     axis["motor_friction"] = float(sm0.motor.friction[0])
     derived["I_m"] = axis["motor_inertia"]
     derived["motor_friction"] = axis["motor_friction"]
-    m = sm0.motor
     u_lim = float(res.voltage_limit[0])
-    k_lim = u_lim / float(m.nominal_voltage[0])
-    w_lim = np.linspace(0.0, k_lim * float(m.no_load_speed[0]), 60)
     both = ax.direction == "both"
     curves = {
         "move": {"directions": {d: p["move"] for d, p in per.items()}, "distance": spec.distance},
         "speed_torque": {
             "directions": {d: p["speed_torque"] for d, p in per.items()},
             "frame_sign": {d: (-1.0 if both and d == "down" else 1.0) for d in per},
-            "limit_line_speed": w_lim,
-            "limit_line_torque": k_lim * float(m.stall_torque[0]) - float(m.damping[0]) * w_lim,
-            "limit_voltage": u_lim,
+            "limit_voltage": u_lim,  # its line with the warm winding and the ranges: motorsel.explain.plane
             "max_speed": v["max_speed"],
             "current_limit_torque": derived["k_t"] * spec.current_max if spec.current_max is not None else None,
         },

@@ -65,7 +65,9 @@ def move_curves(spec: eng.MoveSpec, motor: dict[str, Any], cand: dict[str, Any],
 
 
 def speed_torque_curves(spec: eng.MoveSpec, motor: dict[str, Any], cand: dict[str, Any], mv: dict) -> dict:
-    """Picture 2: the operating path on the speed-torque plane, the motor's lines and the limits."""
+    """Picture 2: the operating path on the speed-torque plane, the motor's lines at the applied voltage and the
+    limits (the supply voltage line with the warm winding and the operating ranges are
+    :func:`motorsel.explain.plane.ranges`', which :func:`motorsel.explain.explain` adds)."""
     v = motor["values"]
     vn, n0, q0, rm = v["nominal_voltage"], v["no_load_speed"], v["stall_torque"], v["terminal_resistance"]
     k, rho = cand["voltage_fraction"], cand["rho"]
@@ -74,19 +76,14 @@ def speed_torque_curves(spec: eng.MoveSpec, motor: dict[str, Any], cand: dict[st
     w = np.linspace(0.0, n_inf, 50)
     fwd = k * q0 * (1.0 - w / n_inf)
     rev = -k * q0 * (1.0 + w / n_inf)
-    # the line at the voltage limit (nominal voltage without a limit)
+    # the supply voltage limit (nominal voltage, times 1 + rho, without a limit)
     u_lim = cand["voltage"] / k if spec.voltage_max is None else spec.voltage_max
-    k_lim = u_lim / ((1.0 + rho) * vn)
-    n_lim = k_lim * (1.0 + rho) * n0
-    w_lim = np.linspace(0.0, n_lim, 50)
     return {
         "path_torque": mv["torque"],
         "path_speed": mv["motor_speed"],
         "line_speed": w,
         "line_torque_forward": fwd,
         "line_torque_reverse": rev,
-        "limit_line_speed": w_lim,
-        "limit_line_torque": k_lim * q0 * (1.0 - w_lim / n_lim),
         "limit_voltage": u_lim,
         "applied_voltage": cand["voltage"],
         "max_speed": v["max_speed"],

@@ -75,12 +75,21 @@ def window(st: dict, left: float, right: float, top0: float, mq: float, rpm: flo
     return Window(left, right, top, ms, ms_near, c, c_near, lt, lw, u_near)
 
 
+def supply_line_name(st: dict) -> str:
+    """The legend text of the motor line at the supply voltage limit, with the resistance it is drawn at."""
+    r = st["limit_line_resistance"]
+    how = f"warm winding {r:.3g} Ω" if st["limit_line_hot"] else f"R_25 = {r:.3g} Ω (warm not known)"
+    if st["series_resistance"] > 0:
+        how += f" + {st['series_resistance']:.3g} Ω series"
+    return f"motor line at the supply limit {st['limit_voltage']:.3g} V, {how}"
+
+
 def draw(ax: Any, st: dict, w: Window, x0: float, x1: float, y0: float, y1: float, mirrored: bool) -> None:
     """The three limits on a speed-torque frame ``[x0, x1] x [y0, y1]`` (axis limits already set): each as a line
     where :func:`window` brought it in, else an :func:`edge_arrow` with "(off scale)"; ``mirrored``: a
     four-quadrant frame whose lower half is the move down drawn negated, so speed and voltage line twice."""
     halves = (1.0, -1.0) if mirrored else (1.0,)
-    u_name = f"motor line at the voltage limit {st['limit_voltage']:.3g} V"
+    u_name = supply_line_name(st)
     if w.limit_near:
         for s in halves:
             (ln,) = ax.plot(w.limit_torque * s, w.limit_speed * s, color="0.55", lw=1.0, ls=VOLTAGE_STYLE,

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from motorsel.plots import _limits as lim
+from motorsel.plots import _plane as plane
 from motorsel.plots.explain_figs import RPM, _line, plain
 from motorsel.plots.explain_utilisation import figure_utilisation
 from motorsel.plots.paper_figs import _new_figure
@@ -178,8 +179,8 @@ def figure_axis_speed_torque(ex: Explanation) -> Figure:
     st = ex.curves["speed_torque"]
     sign = st["frame_sign"]
     both = len(st["directions"]) > 1
-    fig = _new_figure(7.5, 7.0)
-    ax = fig.subplots()
+    fig = _new_figure(7.5, 10.4)
+    ax, tab = fig.subplots(2, 1, height_ratios=[4.0, 1.0])
     xs: list[float] = []
     ys: list[float] = []
     holds: list[tuple[float, str]] = []
@@ -211,8 +212,9 @@ def figure_axis_speed_torque(ex: Explanation) -> Figure:
                 label=f"holding at rest after {after}: {h:.3g} mN·m")  # fmt: skip
     # the window: what the load asks (path, load line, holding), widened to a limit within ZOOM times it
     # (motorsel.plots._limits); a limit farther out gets an arrow on the edge and "(off scale)"
-    left, right = min(xs), max(xs)
-    top0 = max(ys)
+    more_x, more_y = plane.extent(st, MQ, RPM)
+    left, right = min(xs + more_x), max(xs + more_x)
+    top0 = max(ys + more_y)
     w = lim.window(st, left, right, top0, MQ, RPM)
     left, right, top = w.left, w.right, w.top
     ax.axvline(0.0, color="0.5", lw=0.6)
@@ -223,17 +225,18 @@ def figure_axis_speed_torque(ex: Explanation) -> Figure:
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     lim.draw(ax, st, w, x0, x1, y0, y1, mirrored=both)
+    plane.draw_ranges(ax, st, MQ, RPM, mirrored=both)
+    plane.draw_table(tab, ex.operating_points)
     if both:
-        ax.set_xlabel("motor torque [mN·m] (positive drives the axis up)")
+        ax.set_xlabel("motor torque k_t·i [mN·m] (positive drives the axis up)")
         ax.set_ylabel("motor speed [rpm] (up positive, down negative)")
     else:
-        ax.set_xlabel("motor torque [mN·m] (positive drives the move)")
+        ax.set_xlabel("motor torque k_t·i [mN·m] (positive drives the move)")
         ax.set_ylabel("motor speed [rpm]")
     ax.grid(True, alpha=0.35)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=8, framealpha=0.9)
     fig.suptitle(f"2  Operating path on the speed-torque plane, with the load\n{_title(ex)}", fontsize=10)
     return fig
-
 
 
 FIGURES = {"move": figure_axis_move, "speed_torque": figure_axis_speed_torque, "utilisation": figure_utilisation}

@@ -17,6 +17,7 @@ import numpy as np
 
 from motorsel.errors import InputError
 from motorsel.plots import _limits as lim
+from motorsel.plots import _plane as plane
 from motorsel.plots._text import plain
 from motorsel.plots._ticks import plain_log_ticks
 from motorsel.plots.explain_utilisation import figure_utilisation
@@ -129,8 +130,8 @@ def figure_speed_torque(ex: Explanation) -> Figure:
     """
     st = ex.curves["speed_torque"]
     mq = 1e3  # N m -> mN m
-    fig = _new_figure(7.5, 6.3)
-    ax = fig.subplots()
+    fig = _new_figure(7.5, 9.6)
+    ax, tab = fig.subplots(2, 1, height_ratios=[4.0, 1.0])
     _line(ax, st["line_torque_forward"] * mq, st["line_speed"] * RPM, "line_forward", color="0.35", lw=1.0, ls="--",
           label=f"motor line at +{st['applied_voltage']:.3g} V / −{st['applied_voltage']:.3g} V")  # fmt: skip
     _line(ax, st["line_torque_reverse"] * mq, st["line_speed"] * RPM, "line_reverse", color="0.35", lw=1.0, ls="--")
@@ -141,9 +142,10 @@ def figure_speed_torque(ex: Explanation) -> Figure:
     ax.plot([tq[-1]], [sp[-1]], "s", color="tab:red", ms=6, label="end (at rest)")
     # the window: the operating path and the applied-voltage lines, widened to a limit within ZOOM times it
     # (motorsel.plots._limits); a limit farther out gets an arrow on the edge and "(off scale)"
-    left = min(float(np.min(tq)), float(np.min(st["line_torque_reverse"] * mq)))
-    right = max(float(np.max(tq)), float(np.max(st["line_torque_forward"] * mq)))
-    top0 = max(float(np.max(st["line_speed"])), float(np.max(st["path_speed"]))) * RPM
+    xs, ys = plane.extent(st, mq, RPM)
+    left = min(float(np.min(tq)), float(np.min(st["line_torque_reverse"] * mq)), *xs)
+    right = max(float(np.max(tq)), float(np.max(st["line_torque_forward"] * mq)), *xs)
+    top0 = max(float(np.max(st["line_speed"])) * RPM, float(np.max(st["path_speed"])) * RPM, *ys)
     w = lim.window(st, left, right, top0, mq, RPM)
     left, right, top = w.left, w.right, w.top
     ax.axvline(0.0, color="0.5", lw=0.6)
@@ -152,7 +154,9 @@ def figure_speed_torque(ex: Explanation) -> Figure:
     ax.set_xlim(x0, x1)
     ax.set_ylim(0.0, y1)
     lim.draw(ax, st, w, x0, x1, 0.0, y1, mirrored=False)
-    ax.set_xlabel("motor torque [mN·m]")
+    plane.draw_ranges(ax, st, mq, RPM, mirrored=False)
+    plane.draw_table(tab, ex.operating_points)
+    ax.set_xlabel("motor torque k_t·i [mN·m]")
     ax.set_ylabel("motor speed [rpm]")
     ax.grid(True, alpha=0.35)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=8, framealpha=0.9)
@@ -304,7 +308,6 @@ def figure_fig3(ex: Explanation) -> Figure:
     ax.legend(loc="lower right", fontsize=8, framealpha=0.9)
     fig.suptitle(f"5  The candidate on the paper's Fig. 3\n{_title(ex)}", fontsize=10)
     return fig
-
 
 
 FIGURES = {
