@@ -134,7 +134,7 @@ def _row(point: str, value: float, unit: str, limit: float | None, limit_name: s
     if known and status in ("ok", "exceeded"):
         status = "exceeded" if share > 1.0 + 1e-9 else "ok"
     return {"point": point, "value": value, "unit": unit, "limit": limit if known else None, "limit_name": limit_name,
-            "utilisation": share, "checked": checked, "status": status}  # fmt: skip
+            "utilisation": share, "checked": checked and status in ("ok", "exceeded"), "status": status}  # fmt: skip
 
 
 def operating_points(st: dict[str, Any], limits: list[dict[str, Any]], *, k_t: float, cand: dict[str, Any],
@@ -142,8 +142,8 @@ def operating_points(st: dict[str, Any], limits: list[dict[str, Any]], *, k_t: f
                      cycle: bool) -> list[dict[str, Any]]:  # fmt: skip
     """The table under picture 2, one row per operating point: ``point``, ``value`` and ``limit`` (SI, in
     ``unit``; ``limit`` None where there is none or it is not known), ``limit_name``, ``utilisation`` =
-    value / limit, ``checked`` (the engine rejects a candidate on it) and ``status`` (``ok``, ``exceeded``,
-    ``unchecked``: the catalogue lacks the limit, ``none``: no limit given).
+    value / limit, ``checked`` (the engine checked it: a candidate is rejected on it) and ``status`` (``ok``,
+    ``exceeded``, ``unchecked``: the catalogue lacks the limit, ``none``: no limit given).
 
     ``st`` holds :func:`ranges`' keys; ``limits`` are the explanation's limit rows (their status is the
     engine's); ``holding_torque`` [N m] the largest over the directions (0 without a load to hold)."""

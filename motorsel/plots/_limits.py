@@ -78,10 +78,10 @@ def window(st: dict, left: float, right: float, top0: float, mq: float, rpm: flo
 def supply_line_name(st: dict) -> str:
     """The legend text of the motor line at the supply voltage limit, with the resistance it is drawn at."""
     r = st["limit_line_resistance"]
-    how = f"warm winding {r:.3g} Ω" if st["limit_line_hot"] else f"R_25 = {r:.3g} Ω (warm not known)"
+    how = f"warm {r:.3g} Ω" if st["limit_line_hot"] else f"R_25 {r:.3g} Ω"  # R_25: the warm one is not known
     if st["series_resistance"] > 0:
         how += f" + {st['series_resistance']:.3g} Ω series"
-    return f"motor line at the supply limit {st['limit_voltage']:.3g} V, {how}"
+    return f"supply limit {st['limit_voltage']:.3g} V line ({how})"
 
 
 def draw(ax: Any, st: dict, w: Window, x0: float, x1: float, y0: float, y1: float, mirrored: bool) -> None:

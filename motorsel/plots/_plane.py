@@ -35,8 +35,10 @@ def draw_ranges(ax: Any, st: dict[str, Any], mq: float, rpm: float, mirrored: bo
     c_lim = st["current_limit_torque"]
     bound = "±k_t I_max" if c_lim is not None else "no current limit"
     amb = st["ambient"] - 273.15
+    ms = st["max_speed"]
+    speed = "max speed" if ms is not None and math.isfinite(ms) else "no max speed given"
     names = {
-        "intermittent_range": f"intermittent range: {bound}, {u:.3g} V warm, max speed",
+        "intermittent_range": f"intermittent range: {bound}, {u:.3g} V line, {speed}",
         "continuous_range": f"continuous range at {amb:.3g} °C: ±k_t I_cont = {st['continuous_torque'] * mq:.3g} mN·m",
     }
     rms = f"RMS torque {st['rms_torque'] * mq:.3g} mN·m at the cycle's mean speed"
@@ -73,7 +75,7 @@ def table_rows(points: list[dict[str, Any]]) -> list[list[str]]:
 
 
 def draw_table(ax: Any, points: list[dict[str, Any]]) -> None:
-    """The operating-point table in ``ax`` (its frame hidden); a share above 100 % in red."""
+    """The operating-point table in ``ax`` (its frame hidden); a checked share above 100 % in red."""
     ax.axis("off")
     rows = table_rows(points)
     # a little wider than the plot (its y label's room): the limits' names fit
@@ -89,7 +91,7 @@ def draw_table(ax: Any, points: list[dict[str, Any]]) -> None:
         if r == 0:
             cell.set_text_props(weight="bold")
     for r, p in enumerate(points, start=1):
-        if p["status"] == "exceeded":
+        if p["status"] == "exceeded" and p["checked"]:  # beyond a limit the engine checks
             tab[r, 3].get_text().set_color("tab:red")
 
 

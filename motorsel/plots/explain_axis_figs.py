@@ -234,7 +234,7 @@ def figure_axis_speed_torque(ex: Explanation) -> Figure:
         ax.set_xlabel("motor torque k_t·i [mN·m] (positive drives the move)")
         ax.set_ylabel("motor speed [rpm]")
     ax.grid(True, alpha=0.35)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=8, framealpha=0.9)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=7.5, framealpha=0.9)
     fig.suptitle(f"2  Operating path on the speed-torque plane, with the load\n{_title(ex)}", fontsize=10)
     return fig
 

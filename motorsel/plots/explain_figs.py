@@ -159,7 +159,7 @@ def figure_speed_torque(ex: Explanation) -> Figure:
     ax.set_xlabel("motor torque k_t·i [mN·m]")
     ax.set_ylabel("motor speed [rpm]")
     ax.grid(True, alpha=0.35)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=8, framealpha=0.9)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=7.5, framealpha=0.9)
     fig.suptitle(f"2  Operating path on the speed-torque plane\n{_title(ex)}", fontsize=10)
     return fig
 
