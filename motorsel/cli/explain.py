@@ -35,13 +35,15 @@ Prints the datasheet values used, the derived T_m, P_m, tau_s, P_l, the coupling
 the move, currents, powers and each limit with its margin, how the same setup serves other distances and
 times, the optimum motor inertia for direct drive, and the time-optimal move beside a trapezoid and a
 triangle of the same move.  With --out DIR, also writes six pictures (PNG and SVG): the move against time,
-the speed-torque path, move time against gear ratio, series resistance, the candidate on the paper's Fig. 3,
-and every limit in per cent.
+the speed-torque path (with the motor's continuous and intermittent ranges, the RMS point and a table of
+operating points against their limits), move time against gear ratio, series resistance, the candidate on the
+paper's Fig. 3, and every limit in per cent.
 
 For a real axis (a \\[mechanism], a mass or load forces) it shows the loaded move the engine solved, in the
 axis's own units (travel, m/s, N) and at the motor: each direction's phases, peaks, the split of the motor
 torque between the load and the acceleration, energy and holding; --out writes three pictures (the move
-against time; the speed-torque plane with the load's torque line and the holding point; the limits in %).
+against time; the speed-torque plane with the load's torque line, the holding point, the motor's ranges and
+the operating points; the limits in %).
 
 --time, --distance, --inertia and --mass replace the move file's values, as in `motorsel rank`.
 
