@@ -24,6 +24,7 @@ is required)::
 
     [duty]
     dwell = "140 ms"            # rest after each move (enables the thermal check)
+    winding_temperature = "cycle"  # solve each move at the winding temperature its cycle reaches, or "100 degC"
     ambient = "25 degC"
 
     [filter]
@@ -69,6 +70,7 @@ from motorsel.move_values import (
     key_lines,
     parse_drive_mode,
     parse_profile,
+    parse_winding_temperature,
     positive,
     quantity,
     ranged,
@@ -94,7 +96,7 @@ SCHEMA: dict[str, tuple[str, ...]] = {
     "coupling": ("kinds", "ratio", "gear_losses"),
     "drive": ("mode", "voltage_max", "current_max", "series_resistance"),
     "profile": ("kind", "accel_fraction", "jerk_fraction"),
-    "duty": ("dwell", "ambient"),
+    "duty": ("dwell", "ambient", "winding_temperature"),
     "filter": ("vendor", "kind", "gearhead_kind", "max_mass", "max_price", "include_flagged"),
     "rank": ("objective", "top"),
 }
@@ -299,6 +301,9 @@ def parse_move(
         kw["dwell"] = parse_dwell(duty["dwell"], ctx.where("duty", "dwell"))
     if "ambient" in duty:
         kw["ambient"] = parse_ambient(duty["ambient"], ctx.where("duty", "ambient"))
+    if "winding_temperature" in duty:
+        kw["winding_temperature"] = parse_winding_temperature(duty["winding_temperature"],
+                                                              ctx.where("duty", "winding_temperature"))
     if "objective" in rank:
         kw["objective"] = parse_objective(rank["objective"], ctx.where("rank", "objective"))
     if "include_flagged" in filt:

@@ -84,6 +84,21 @@ def parse_drive_mode(value: Any, where: str, has_current_max: bool) -> str:
     return mode
 
 
+def parse_winding_temperature(value: Any, where: str) -> float | None:
+    """``[duty] winding_temperature``: ``"cycle"`` (None: each candidate's winding at the temperature its own
+    cycle reaches, the default) or a temperature such as ``"100 degC"`` [K] every move is solved at, within
+    ``VALID_RANGES["winding_temperature"]``."""
+    if isinstance(value, str) and value.strip().lower() == "cycle":
+        return None
+    if isinstance(value, bool) or not isinstance(value, str):
+        raise MoveFileError(f'{where} = {shown(value)}: expected "cycle" or a temperature such as "100 degC"')
+    t = quantity(value, "temperature", where)
+    accepted = check_range("winding_temperature", t)
+    if accepted:
+        raise MoveFileError(f"{where} = {shown(value)}: {t:.6g} K = {t - 273.15:.6g} degC is outside {accepted}")
+    return t
+
+
 def parse_profile(table: Mapping[str, Any], ctx: Context) -> dict[str, Any]:
     """The ``[profile]`` table as ``MoveSpec`` keywords: ``kind`` (one of :data:`~motorsel.core.spec.PROFILE_KINDS`),
     ``accel_fraction`` in (0, 0.5], ``jerk_fraction`` in [0, 1] (plain numbers or per cent, ``"33 %"``)."""

@@ -123,6 +123,7 @@ RATING_KEYS: tuple[tuple[str, str], ...] = (
     ("winding_temperature", "K"),
     ("resistance_hot", "ohm"),
     ("current_limited_time", "s"),
+    ("winding_resistance", "ohm"),
 )
 UNITS: dict[str, str] = dict(CANDIDATE_KEYS + EXTRA_KEYS + AXIS_KEYS + RATING_KEYS)
 

@@ -84,7 +84,8 @@ def test_free_gear_auto_rho_is_the_boundary_at_its_ratio(sample: CatalogArrays) 
     assert need.size >= 3
     # at the warm winding the engine solved each move at
     r25 = sample.motors.terminal_resistance[auto.motor_index]
-    built = build(move, sample, np.where(auto.ratings.winding_resistance > 0, auto.ratings.winding_resistance / r25, 1.0))
+    r_w = auto.ratings.winding_resistance
+    built = build(move, sample, np.where(r_w > 0, r_w / r25, 1.0))
     for scale, expect in ((1.0, True), (1.0 - 1e-6, False)):
         rho = np.zeros(len(auto))
         rho[need] = auto.rho[need] * scale

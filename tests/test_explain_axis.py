@@ -96,8 +96,12 @@ def _hand_axis(catalog, ex, direction: str) -> Axis:
     j0 = float(m.rotor_inertia[j]) + (gh["inertia"] if gh else 0.0)
     eg = gh["efficiency"] if gh else 1.0
     ratio = [ex.candidate["gear_ratio"], 2.0 * math.pi / LEAD]
-    return Axis(q, n0, r, v, j0, q * r / v * I0_148867, ratio, [eg, ETA_SCREW], [eg, ETA_SCREW], [J_SCREW, MASS],
-                [0.0, _forces(direction)[0]], [0.0, 0.0])  # fmt: skip
+    # the winding at the resistance the engine says it solved the move at (warm: this cycle has a dwell); the
+    # datasheet's k_t = Q R_25 / V_n and k_e = V_n / N_0 stay
+    r_w = ex.candidate["winding_resistance"]
+    assert r_w > 1.01 * r
+    return Axis(q * r / r_w, n0, r_w, v, j0, q * r / v * I0_148867, ratio, [eg, ETA_SCREW], [eg, ETA_SCREW],
+                [J_SCREW, MASS], [0.0, _forces(direction)[0]], [0.0, 0.0])  # fmt: skip
 
 
 # ---- the engine's candidate ------------------------------------------------------------------------------------
@@ -202,7 +206,9 @@ def test_load_line_and_holding_point_are_the_hand_formulas(explained, catalog, k
         assert st["holding_torque"] == pytest.approx(math.copysign(t_hold, hold), rel=1e-12)
         # the motor's line at the operating voltage: stall torque k Q_mo, zero torque at k N_m_inf
         k = ex.phases[d]["voltage_scale"]
-        q, n0 = float(m.stall_torque[j]), float(m.no_load_speed[j])
+        # (Q_mo of the warm winding the move was solved at: Q_25 R_25 / R)
+        q = float(m.stall_torque[j]) * float(m.terminal_resistance[j]) / ex.candidate["winding_resistance"]
+        n0 = float(m.no_load_speed[j])
         assert st["line_torque_forward"][0] == pytest.approx(k * q, rel=1e-12)
         np.testing.assert_allclose(st["line_torque_forward"], k * q * (1.0 - st["line_speed"] / (k * n0)), rtol=1e-9,
                                    atol=1e-12 * q)  # fmt: skip

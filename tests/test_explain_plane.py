@@ -121,7 +121,7 @@ def test_supply_line_is_the_warm_winding_at_the_supply_limit(paper) -> None:
     for ex, hot in zip(paper, (True, False), strict=True):
         st, v, c = ex.curves["speed_torque"], ex.motor["values"], ex.candidate
         assert st["limit_line_hot"] is hot
-        r = c["resistance_hot"] if hot else v["terminal_resistance"]
+        r = c["winding_resistance"] if hot else v["terminal_resistance"]  # the one the engine solved the move at
         assert (r > v["terminal_resistance"]) is hot  # warm: above R_25
         u = ex.move.voltage_max
         want = v["stall_torque"] * u / v["nominal_voltage"] * v["terminal_resistance"] / r

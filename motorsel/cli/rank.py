@@ -424,6 +424,10 @@ def header_text(result: RankResult) -> str:
         limits.append(f"series resistance {_g(m.series_value)} Ω")
     if m.dwell is not None:
         limits.append(f"dwell {_g(m.dwell * 1e3)} ms at {m.ambient - 273.15:.4g} °C")
+    if m.winding_temperature is not None:
+        limits.append(f"winding at {m.winding_temperature - 273.15:.4g} °C")
+    elif m.dwell is not None:
+        limits.append("winding at its cycle's temperature")
     parts += [f"[dim]Note: {escape(note)}[/]" for note in req.notes]  # what the move file left to a default
     parts.append(
         f"Couplings {', '.join(m.kinds)} (free gear {_g(m.ratio_min)}..{_g(m.ratio_max)}); "

@@ -161,7 +161,8 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
             motor(m.thermal_resistance_housing_ambient), motor(m.max_winding_temperature), move.ambient,
         )  # fmt: skip
         thermal_known = np.isfinite(i_cont) & _positive(r_m)
-        diss_limit = np.where(thermal_known, ratings.dissipation_limit(i_cont, r_m), np.inf)  # at the move's R
+        # at the move's winding resistance
+        diss_limit = np.where(thermal_known, ratings.dissipation_limit(i_cont, r_m), np.inf)
         unchecked |= np.where(thermal_known, np.uint32(0), np.uint32(THERMAL))
         if abs(move.ambient - ratings.RATED_AMBIENT) > 1e-9:  # the printed rating alone cannot be derated
             undereated = thermal_known & ~np.isfinite(motor(m.max_winding_temperature))

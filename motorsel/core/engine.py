@@ -114,6 +114,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from motorsel.core import ratings, thermal
+from motorsel.core.candidates import build
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.core.engine_kernel import evaluate_catalog
 from motorsel.core.engine_kernel import other_moves as _other_moves
@@ -208,12 +209,11 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
     if move.dwell is None:  # a single move: the datasheet's R_25
         res = _solve(move, catalog, None)
         return dataclasses.replace(res, ratings=_ratings(move, catalog, res, None)), None
-    from motorsel.core.candidates import build
-
     mi = build(move, catalog).motor_index
-    r25, t_max = _motor_column(catalog, mi, "terminal_resistance"), _motor_column(catalog, mi, "max_winding_temperature")
-    rth = _motor_column(catalog, mi, "thermal_resistance_winding_housing") + _motor_column(
-        catalog, mi, "thermal_resistance_housing_ambient")
+    r25 = _motor_column(catalog, mi, "terminal_resistance")
+    t_max = _motor_column(catalog, mi, "max_winding_temperature")
+    rth = _motor_column(catalog, mi, "thermal_resistance_winding_housing")
+    rth = rth + _motor_column(catalog, mi, "thermal_resistance_housing_ambient")
     # from the hottest winding: a candidate whose cycle is at least that hot (most of those that fail on heat)
     # is done at once (the clipped map's fixed point is unique: the currents depend little on R)
     f = ratings.hottest_factor(rth, t_max)

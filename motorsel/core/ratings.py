@@ -163,5 +163,15 @@ def winding_factor(rt: Ratings, resistance_25: FloatArray, max_temperature: Floa
     return np.where(steady & (f > 0.0), f, 1.0)
 
 
-__all__ = ["RATED_AMBIENT", "UNRATED_MAX_TEMPERATURE", "WINDING_ITER", "WINDING_XTOL", "Ratings", "continuous_current", "dissipation_limit",
-           "hottest_factor", "rate", "winding_factor"]
+__all__ = [
+    "RATED_AMBIENT",
+    "UNRATED_MAX_TEMPERATURE",
+    "WINDING_ITER",
+    "WINDING_XTOL",
+    "Ratings",
+    "continuous_current",
+    "dissipation_limit",
+    "hottest_factor",
+    "rate",
+    "winding_factor",
+]

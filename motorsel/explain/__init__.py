@@ -67,7 +67,9 @@ ASSUMPTIONS: tuple[str, ...] = (
     "electrical time constant is much shorter than the move).",
     "The drive applies full voltage +U until torque reversal and -U after it (the paper's bang-bang move), "
     "so the load ends at rest exactly at the target distance.",
-    "The winding resistance does not rise with temperature; thermal limits are steady-state averages.",
+    "With a dwell the move is solved at the winding resistance of the temperature the cycle's own heat gives it "
+    "(the steady mean, at most the max winding temperature); a single move at R_25. Thermal limits are steady-state "
+    "averages.",
 )
 
 

@@ -34,7 +34,8 @@ AXIS_ASSUMPTIONS: tuple[str, ...] = (
     "The drive applies full voltage +U until the reversal and -U after it (the time-optimal bang-bang move), "
     "so the axis ends at rest exactly at the target distance in exactly T_s; after the move the motor holds "
     "the load against gravity.",
-    "The winding resistance does not rise with temperature; thermal limits are steady-state averages over the "
+    "With a dwell the move is solved at the winding resistance of the temperature the cycle's own heat gives it "
+    "(the steady mean, at most the max winding temperature); thermal limits are steady-state averages over the "
     "cycle (moves and dwells, with the holding current's heat in each dwell).",
 )
 

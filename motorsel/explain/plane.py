@@ -5,8 +5,9 @@ What a vendor's sizing tool draws, from the engine's numbers (nothing here is re
 * **torque** is the electromagnetic ``k_t i`` throughout, as the operating path and
   :attr:`motorsel.core.ratings.Ratings.rms_torque` (``k_t I_rms``) are; the shaft gives ``k_t I_0`` less
   (the no-load current's friction);
-* **the warm winding**: the resistance is ``Ratings.resistance_hot`` (the winding at the cycle's steady
-  temperature) where the engine knows it, else ``R_25``, plus the series resistor ``R_e = rho R_25``;
+* **the warm winding**: the resistance is ``Ratings.winding_resistance``, the one the engine solved the move
+  at (the winding at the cycle's steady temperature, at most its max; ``R_25`` cold), plus the series
+  resistor ``R_e = rho R``;
 * **the supply voltage line**: ``k_t (U - k_e w) / R`` at the supply limit ``U`` (``voltage_max``, else
   ``(1 + rho) V_n``) with that resistance; braking, the drive reverses the supply: ``-k_t (U + k_e w) / R``;
 * **the continuous range**: ``|torque| <= k_t I_cont``, ``I_cont`` the continuous current at the move's
@@ -33,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from motorsel.core import ratings
+from motorsel.core import ratings, thermal
 from motorsel.core.catalog_arrays import MotorArrays
 
 F = np.ndarray
@@ -90,10 +91,10 @@ def ranges(st: dict[str, Any], *, k_t: float, k_e: float, r_25: float, rho: floa
     ``motoring_travel`` [rad] is the motor's angle per move and ``period`` [s] the time from one move to the
     next (``T_s`` plus the dwell).
     """
-    r_hot = float(cand.get("resistance_hot") or 0.0)
-    hot = r_hot > 0.0
-    r_w = r_hot if hot else r_25
-    r_tot = r_w + rho * r_25
+    r_move = float(cand.get("winding_resistance") or 0.0)
+    hot = r_move > r_25 * (1.0 + 1e-12)  # solved warm
+    r_w = r_move if r_move > 0.0 else r_25
+    r_tot = r_w + rho * r_w
     u = float(st["limit_voltage"])
     w, q = voltage_line(u, k_t, k_e, r_tot)
     stall, damping = k_t * u / r_tot, k_t * k_e / r_tot
@@ -110,8 +111,9 @@ def ranges(st: dict[str, Any], *, k_t: float, k_e: float, r_25: float, rho: floa
         "limit_line_torque": q,
         "limit_line_resistance": r_w,
         "limit_line_hot": hot,
-        "winding_temperature": float(cand.get("winding_temperature") or 0.0) if hot else None,
-        "series_resistance": rho * r_25,
+        # the temperature of that resistance (the cycle's own, or the max winding temperature the engine stops at)
+        "winding_temperature": thermal.T_REF + (r_w / r_25 - 1.0) / thermal.ALPHA_CU if hot else None,
+        "series_resistance": rho * r_w,
         "continuous_torque": t_cont,
         "continuous_current": i_cont,
         "rated_speed": min(max(rated, 0.0), top) if math.isfinite(rated) else math.nan,

@@ -1,0 +1,81 @@
+"""The move solved at the warm winding (:func:`motorsel.core.engine.evaluate`'s iteration, ``docs/drives.md``).
+
+References that are not the engine's own formulas: a catalogue whose rows are rewritten by hand to the warm
+motor (``R = f R_25``, stall torque ``k_t V_n / R``) and evaluated cold must give the same numbers as the
+engine's fixed ``winding_temperature``; the converged temperature is the cycle's own (its heat at that
+resistance through ``R_th,wh + R_th,ha`` gives it back, checked with the copper law written out here); and the
+cold evaluation is the datasheet's unchanged.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from engine_helpers import MAXON_ROWS, make_catalog
+
+from motorsel.core.engine import THERMAL, MoveSpec, evaluate
+
+MOVE = MoveSpec(1.2e-4, math.pi / 2, 0.06, kinds=("gear", "direct"), dwell=0.14, ambient=313.15, voltage_max=48.0)
+ALPHA, T25 = 0.00393, 298.15
+
+
+@pytest.mark.parametrize("drive", ["voltage", "servo"])
+def test_fixed_temperature_is_the_hand_rewritten_warm_catalogue(drive: str) -> None:
+    cat = make_catalog(MAXON_ROWS)
+    t_w = 373.15
+    f = 1.0 + ALPHA * (t_w - T25)
+    move = dataclasses.replace(MOVE, drive_mode=drive, current_max=6.0 if drive == "servo" else None)
+    warm = evaluate(dataclasses.replace(move, winding_temperature=t_w), cat)
+    m = cat.motors
+    hand = dataclasses.replace(cat, motors=dataclasses.replace(
+        m, terminal_resistance=m.terminal_resistance * f, stall_torque=m.stall_torque / f))  # fmt: skip
+    # the hand catalogue cold: its "R_25" is the warm resistance (the continuous rating would then be computed
+    # from the wrong R_25, so only the move's numbers are compared)
+    cold = evaluate(dataclasses.replace(move, winding_temperature=T25, dwell=None), hand)
+    again = evaluate(dataclasses.replace(move, winding_temperature=t_w, dwell=None), cat)
+    for key in ("gear_ratio", "voltage", "peak_current", "peak_speed", "input_power_avg", "T_m", "tau_s"):
+        np.testing.assert_allclose(getattr(again, key), getattr(cold, key), rtol=1e-12, err_msg=key)
+    np.testing.assert_allclose(warm.ratings.winding_resistance, m.terminal_resistance[warm.motor_index] * f,
+                               rtol=1e-15)  # fmt: skip
+    assert np.any(warm.voltage != evaluate(dataclasses.replace(move, winding_temperature=T25), cat).voltage)
+
+
+@pytest.mark.parametrize(("move_time", "dwell"), [(0.06, 0.14), (0.035, 0.02)], ids=["cool", "hot"])
+def test_cycle_temperature_is_its_own_heat(move_time: float, dwell: float) -> None:
+    cat = make_catalog(MAXON_ROWS)
+    move = dataclasses.replace(MOVE, move_time=move_time, dwell=dwell)
+    res = evaluate(move, cat)
+    m, mi = cat.motors, res.motor_index
+    r25 = m.terminal_resistance[mi]
+    r_w = res.ratings.winding_resistance
+    t_solved = T25 + (r_w / r25 - 1.0) / ALPHA
+    rth = m.thermal_resistance_winding_housing[mi] + m.thermal_resistance_housing_ambient[mi]
+    # the motor's heat over the cycle at that resistance (motor_dissipation_avg is at r_w) through R_th
+    t_heat = move.ambient + res.motor_dissipation_avg * rth
+    t_max = m.max_winding_temperature[mi]
+    below = t_solved < t_max - 1e-9
+    assert np.all(r_w > r25)
+    np.testing.assert_allclose(t_heat[below], t_solved[below], atol=0.02)
+    # hotter than its max: solved at the max, and rejected on heat
+    assert np.all(t_heat[~below] >= t_max[~below] - 0.02)
+    assert np.all(res.reasons[~below] & np.uint32(THERMAL))
+    assert below.sum() >= 3 if move_time > 0.05 else (~below).sum() >= 3
+
+
+def test_single_move_is_the_datasheets_winding() -> None:
+    cat = make_catalog(MAXON_ROWS)
+    single = evaluate(dataclasses.replace(MOVE, dwell=None), cat)
+    np.testing.assert_array_equal(single.ratings.winding_resistance, cat.motors.terminal_resistance[single.motor_index])
+
+
+def test_rated_objective_ranks_by_the_datasheets_size() -> None:
+    """A candidate whose winding runs hot has a smaller warm P_m; the ranking still orders by the datasheet's."""
+    cat = make_catalog(MAXON_ROWS)
+    res = evaluate(MOVE, cat)
+    m, mi = cat.motors, res.motor_index[res.order]
+    p_m_25 = 0.25 * m.stall_torque[mi] * m.no_load_speed[mi]
+    assert np.all(np.diff(p_m_25) >= 0.0)
+    assert np.all(res.P_m[res.order] <= p_m_25 * (1 + 1e-12))
