@@ -152,8 +152,8 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
     unchecked |= np.where(torque_known, np.uint32(0), np.uint32(GEARHEAD_TORQUE))
     unchecked |= np.where(gh_inertia_known, np.uint32(0), np.uint32(GEARHEAD_INERTIA))
     if move.dwell is not None:
-        # Allowed average dissipation at the move's winding resistance R: I_cont^2 R, I_cont the continuous current at the move's
-        # ambient (the printed nominal current and the copper balance at the hot resistance R(T_max), derated;
+        # Allowed average dissipation at the move's winding resistance R: I_cont^2 R, I_cont the continuous
+        # current at the move's ambient (the printed nominal current and the copper balance at the hot resistance R(T_max), derated;
         # the printed value alone where no max winding temperature is given): RMS current <= I_cont
         # (motorsel.core.ratings).
         i_cont = ratings.continuous_current(
