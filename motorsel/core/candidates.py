@@ -153,9 +153,9 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
     unchecked |= np.where(gh_inertia_known, np.uint32(0), np.uint32(GEARHEAD_INERTIA))
     if move.dwell is not None:
         # Allowed average dissipation at the move's winding resistance R: I_cont^2 R, I_cont the continuous
-        # current at the move's ambient (the printed nominal current and the copper balance at the hot resistance R(T_max), derated;
-        # the printed value alone where no max winding temperature is given): RMS current <= I_cont
-        # (motorsel.core.ratings).
+        # current at the move's ambient (the printed nominal current and the copper balance at the hot
+        # resistance R(T_max), derated; the printed value alone where no max winding temperature is given):
+        # RMS current <= I_cont (motorsel.core.ratings).
         i_cont = ratings.continuous_current(
             motor(m.nominal_current), r_25, motor(m.thermal_resistance_winding_housing),
             motor(m.thermal_resistance_housing_ambient), motor(m.max_winding_temperature), move.ambient,
