@@ -23,7 +23,7 @@ from reference.axis_ode import Axis, _torques, state
 from scipy.integrate import solve_ivp
 from test_axes_ode import _random_axes, _scenarios, _solve
 
-from motorsel.core.engine import AxisSpec, MoveSpec, evaluate
+from motorsel.core.engine import AxisSpec, MoveSpec, evaluate, resistance_factor
 from motorsel.core.engine_axis import solved_moves
 from motorsel.core.load import gravity_force
 from motorsel.core.moves.bangbang import JAM
@@ -169,7 +169,7 @@ def test_solved_moves_are_the_engines() -> None:
                   gravity=float(gravity_force(3.0, math.pi / 2)), direction="both")  # fmt: skip
     move = MoveSpec(load_inertia=0.0, distance=0.15, move_time=0.5, voltage_max=48.0, axis=ax, dwell=0.5)
     res = evaluate(move, cat)
-    valid, moves = solved_moves(move, cat, res.gear_ratio)
+    valid, moves = solved_moves(move, cat, res.gear_ratio, None, resistance_factor(res, cat))  # the warm winding
     assert valid.size == len(res) and set(moves) == {"up", "down"}
     v_n = cat.motors.nominal_voltage[res.motor_index[valid]]
     for d, sm in moves.items():
