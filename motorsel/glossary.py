@@ -91,6 +91,9 @@ KEY_TEXT: dict[str, str] = {
     "it (0 if not known; infinite: thermal runaway)",
     "resistance_hot": "winding resistance at winding_temperature (0 if not known)",
     "current_limited_time": "servo drive: time per move at the current limit (0 for the voltage drive)",
+    "winding_resistance": "the winding resistance the move was solved at: with a dwell, R at the temperature the "
+    "cycle's own heat gives the winding (at most the max winding temperature; 155 degC where the datasheet gives "
+    "none), iterated to 0.01 K; a fixed [duty] winding_temperature's; R_25 for a single move (docs/drives.md)",
 }
 
 #: Key -> meaning of each direction's move (``up`` / ``down`` of ``direction = "both"``; columns ``up.voltage``...).

@@ -157,6 +157,7 @@ ISSUE_KEYS = [
     "winding_temperature",
     "resistance_hot",
     "current_limited_time",
+    "winding_resistance",
 ]
 
 

@@ -47,7 +47,7 @@ SI_HEADER = [
     "gearhead_kind", "required_rated_power [W]", "mass [kg]", "price", "price_currency",
     "drive_mode", "profile", "rms_current [A]", "rms_torque [N*m]", "continuous_current [A]",
     "continuous_torque_utilisation", "peak_torque_utilisation", "winding_temperature [K]", "resistance_hot [ohm]",
-    "current_limited_time [s]",
+    "current_limited_time [s]", "winding_resistance [ohm]",
 ]  # fmt: skip
 XLSX_HEADER = [
     "rank", "vendor", "part_number", "coupling", "gearhead_vendor", "gearhead_part_number", "gear_ratio", "eta",
@@ -60,7 +60,7 @@ XLSX_HEADER = [
     "gearhead_kind", "required_rated_power [W]", "mass [g]", "price", "price_currency",
     "drive_mode", "profile", "rms_current [A]", "rms_torque [mN·m]", "continuous_current [A]",
     "continuous_torque_utilisation [%]", "peak_torque_utilisation [%]", "winding_temperature [K]",
-    "resistance_hot [ohm]", "current_limited_time [ms]",
+    "resistance_hot [ohm]", "current_limited_time [ms]", "winding_resistance [ohm]",
 ]  # fmt: skip
 
 
