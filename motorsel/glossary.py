@@ -49,6 +49,12 @@ KEY_TEXT: dict[str, str] = {
     "dissipation_limit": "the motor's thermal limit (T_max - T_amb) / (R_wh + R_ha); empty (null) without a dwell "
     "or the thermal data",
     "winding_rise_limit": "T_max - T_amb, the winding's allowed rise; empty (null) without the thermal data",
+    "gearhead_rms_torque": "a gearhead's RMS output torque over the cycle (the moves, and with a dwell the torque "
+    "it transmits holding the load at rest); 0 for other couplings",
+    "gearhead_continuous_limit": "the gearhead's max continuous output torque, the limit of gearhead_rms_torque; "
+    "empty (null) for other couplings, where not given, or without a dwell",
+    "gearhead_input_speed": "a gearhead's peak input speed (the motor's peak speed), checked with the motor's "
+    "against speed_limit; 0 for other couplings",
     "feasible": "true when every checked limit holds",
     "reasons": "why the candidate is rejected, with the values; empty when feasible",
     "margin": "least relative headroom (limit - value) / limit over the checked limits: >= 0 when feasible",

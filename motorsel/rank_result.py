@@ -64,6 +64,9 @@ CANDIDATE_KEYS: tuple[tuple[str, str], ...] = (
     ("torque_limit", "N*m"),
     ("dissipation_limit", "W"),
     ("winding_rise_limit", "K"),
+    ("gearhead_rms_torque", "N*m"),
+    ("gearhead_continuous_limit", "N*m"),
+    ("gearhead_input_speed", "rad/s"),
     ("feasible", ""),
     ("reasons", ""),
     ("margin", ""),
@@ -145,6 +148,7 @@ _FLOAT_KEYS = tuple(
         "unchecked",
         "binding_limit",
         "price_currency",
+        "gearhead_input_speed",
     }
 )
 
@@ -154,6 +158,7 @@ _LIMIT_WORDS: dict[int, tuple[str, str, float]] = {
     eng.CURRENT: ("peak current", "A", 1.0),
     eng.SPEED: ("peak speed", "rpm", 60.0 / (2.0 * math.pi)),
     eng.GEARHEAD_TORQUE: ("gearhead peak torque", "N·m", 1.0),
+    eng.GEARHEAD_CONTINUOUS: ("gearhead RMS torque", "N·m", 1.0),
     eng.THERMAL: ("average motor dissipation", "W", 1.0),
     eng.WINDING: ("winding temperature rise", "K", 1.0),
 }
@@ -313,6 +318,8 @@ class RankResult:
         for key, _ in CANDIDATE_KEYS:
             if key in _FLOAT_KEYS:
                 cols[key] = _floats(getattr(r, key)[idx])
+        # a gearhead's input speed is the motor's: its peak (0 for other couplings)
+        cols["gearhead_input_speed"] = _floats(np.where(has_gh, r.peak_speed[idx], 0.0))
         cols["feasible"] = [bool(f) for f in feasible]
         cols["reasons"] = [self._reason_texts(int(i)) for i in idx]
         cols["unchecked"] = [[eng.REASON_TEXT[b] for b in _BITS if int(r.unchecked[i]) & b] for i in idx]

@@ -135,6 +135,9 @@ ISSUE_KEYS = [
     "torque_limit",
     "dissipation_limit",
     "winding_rise_limit",
+    "gearhead_rms_torque",
+    "gearhead_continuous_limit",
+    "gearhead_input_speed",
     "feasible",
     "reasons",
     "margin",  # issue 8.3: a script must see how close to a limit, and what was not checked

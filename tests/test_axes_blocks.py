@@ -28,7 +28,8 @@ def _fields(res) -> dict[str, np.ndarray]:
 
 def _trim(key: str, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Bring two segment tables to the same number of rows by the documented padding."""
-    if a.ndim < 2 or a.shape[0] == b.shape[0] or key == "peak_stage_torque":
+    per_stage = ("peak_stage_torque", "stage_torque_square", "holding_stage_torque")  # (S, n), not segment tables
+    if a.ndim < 2 or a.shape[0] == b.shape[0] or key in per_stage:
         return a, b
     m = max(a.shape[0], b.shape[0])
 

@@ -33,10 +33,12 @@ class Sim:
     peak_current: float  # [A], magnitude
     peak_speed: float  # motor [rad/s]
     motor_energy: float  # integral of i^2 R_m over the move [J]
+    gear_square: float = 0.0  # integral of the gear's output torque squared, (J_L / G dw/dt)^2 [N^2 m^2 s]
 
 
 def simulate(
-    u: float, r_total: float, r_motor: float, k_e: float, k_t: float, inertia: float, ratio: float, target: float
+    u: float, r_total: float, r_motor: float, k_e: float, k_t: float, inertia: float, ratio: float, target: float,
+    load_inertia: float = 0.0,
 ) -> Sim:
     """Bang-bang move of ``target`` rad at the load, motor at rest at the end; reversal found by brentq."""
     tau_e = inertia * r_total / (k_t * k_e)  # electromechanical time constant [s]
@@ -45,17 +47,21 @@ def simulate(
     def rhs(sign: float):
         def f(_t: float, y: np.ndarray) -> list[float]:
             i = (sign * u - k_e * y[1]) / r_total
-            return [y[1], k_t * i / inertia, i * i * r_motor]
+            acc = k_t * i / inertia
+            # the gear's output torque accelerates the load: J_L times the load's acceleration dw/dt / G
+            return [y[1], acc, i * i * r_motor, (load_inertia * acc / ratio) ** 2]
 
         return f
 
     e_scale = u * u / r_total * tau_e
-    opts = {"method": "DOP853", "rtol": 1e-12, "atol": [target * ratio * 1e-14, w_inf * 1e-14, e_scale * 1e-14]}
+    t_scale = (load_inertia * w_inf / tau_e / ratio) ** 2 * tau_e
+    opts = {"method": "DOP853", "rtol": 1e-12,
+            "atol": [target * ratio * 1e-14, w_inf * 1e-14, e_scale * 1e-14, max(t_scale, 1e-300) * 1e-14]}
 
     def accelerate(t_r: float) -> np.ndarray:
         if t_r == 0.0:
-            return np.zeros(3)
-        return solve_ivp(rhs(1.0), (0.0, t_r), [0.0, 0.0, 0.0], **opts).y[:, -1]
+            return np.zeros(4)
+        return solve_ivp(rhs(1.0), (0.0, t_r), [0.0, 0.0, 0.0, 0.0], **opts).y[:, -1]
 
     def stop(_t: float, y: np.ndarray) -> float:
         return y[1]
@@ -86,6 +92,7 @@ def simulate(
         peak_current=float((u + k_e * w_r) / r_total),  # |i| is largest right after reversal
         peak_speed=float(w_r),
         motor_energy=float(y_end[2]),
+        gear_square=float(y_end[3]),
     )
 
 
@@ -108,8 +115,12 @@ def check_candidate(res: EngineResult, j: int, move: MoveSpec, cat) -> None:
     rho = float(res.rho[j])
     assert res.series_resistance[j] == pytest.approx(rho * r_m, rel=1e-12)
     r_tot = r_m * (1.0 + rho)
-    sim = simulate(float(res.voltage[j]), r_tot, r_m, k_e, k_t, inertia, g, move.distance)
+    sim = simulate(float(res.voltage[j]), r_tot, r_m, k_e, k_t, inertia, g, move.distance, move.load_inertia)
     assert sim.distance == pytest.approx(move.distance, rel=1e-9)
+    # a gearhead's RMS output torque over the cycle (the move, then the dwell at rest)
+    period = move.move_time + (move.dwell or 0.0)
+    want = math.sqrt(sim.gear_square / period) if res.pair_index[j] >= 0 else 0.0
+    assert res.gearhead_rms_torque[j] == pytest.approx(want, rel=RTOL)
     assert sim.stop_time == pytest.approx(move.move_time, rel=RTOL)
     assert sim.peak_current == pytest.approx(res.peak_current[j], rel=RTOL)
     assert sim.peak_speed == pytest.approx(res.peak_speed[j], rel=RTOL)

@@ -49,6 +49,8 @@ def _errors(p, i, res, i_max) -> dict[str, float]:
         "copper loss": sim.copper_loss / res.copper_loss[i] - 1.0,
         "gear torque": sim.peak_stage_torque[0] / res.peak_stage_torque[0, i] - 1.0,
         "mechanism force": sim.peak_stage_torque[1] / res.peak_stage_torque[1, i] - 1.0,
+        # int T_0^2 dt: the gearhead's output torque squared over the move (its RMS over a cycle)
+        "gear torque squared": sim.stage0_square / res.stage_torque_square[0, i] - 1.0,
         "time at the limit": (sim.clamped_time - res.clamped_time[i]) / p["ts"][i],
     }
 

@@ -306,6 +306,7 @@ def columns(result: RankResult) -> tuple[tuple[str, str], ...]:
 _UNCHECKED_SHORT = {
     "SPEED": "speed",
     "GEARHEAD_TORQUE": "gear torque",
+    "GEARHEAD_CONTINUOUS": "gear T rms",
     "THERMAL": "heat",
     "WINDING": "winding",
     "GEARHEAD_INERTIA": "J gear=0",

@@ -26,6 +26,7 @@ from motorsel.core.spec import (
     BAD_DATA,
     CURRENT,
     CURRENT_LIMITED,
+    GEARHEAD_CONTINUOUS,
     GEARHEAD_TORQUE,
     HOLDING,
     JAM,
@@ -280,6 +281,9 @@ def checks(s: Setup, sub: Sub, ratio: FloatArray, move_time: FloatArray | float)
     cycle = len(dirs) * (ts + dwell)
     energy_motor = sum(r.copper_loss * share + r.holding_current**2 * r_m * dwell for r in res.values())
     dissipation = energy_motor / cycle  # over the cycle (over the move(s) alone without a dwell)
+    # the gearhead's (stage 0's) output torque squared over the cycle: the moves and the holding in each dwell
+    gh_square = sum(r.stage_torque_square[0] + r.holding_stage_torque[0] ** 2 * dwell for r in res.values())
+    gh_rms = np.where(p.gearhead[idx], np.sqrt(np.maximum(gh_square, 0.0) / cycle), 0.0)
     w = {}
     for key in ("k", "peak_current", "peak_speed", "copper_loss", "energy_returned", "energy_in", "holding_current",
                 "clamped_time"):
@@ -310,6 +314,7 @@ def checks(s: Setup, sub: Sub, ratio: FloatArray, move_time: FloatArray | float)
         (CURRENT, w["peak_current"], current_limit),
         (SPEED, w["peak_speed"], p.max_speed[idx]),
         (GEARHEAD_TORQUE, w["peak_torque"], p.max_torque[idx]),
+        (GEARHEAD_CONTINUOUS, gh_rms, p.max_continuous_torque[idx]),
         (THERMAL, dissipation, p.dissipation_limit[idx]),
         (WINDING, rise, p.winding_limit[idx]),
     ):
@@ -325,7 +330,7 @@ def checks(s: Setup, sub: Sub, ratio: FloatArray, move_time: FloatArray | float)
         floor = np.maximum.reduce([r.clamp_floor for r in res.values()])
         heads[CURRENT_LIMITED] = np.where(floor > 0.0, 1.0 - floor / ts, np.inf)
         beyond = (reasons & np.uint32(CURRENT_LIMITED)) != 0  # no move: the other limits' values mean nothing
-        for b in (VOLTAGE, SPEED, GEARHEAD_TORQUE, THERMAL, WINDING):
+        for b in (VOLTAGE, SPEED, GEARHEAD_TORQUE, GEARHEAD_CONTINUOUS, THERMAL, WINDING):
             heads[b] = np.where(beyond, np.inf, heads[b])
     margin = np.minimum.reduce([margin, *(h for b, h in heads.items() if b != CURRENT_LIMITED)])
     over = (fraction > 1.0 + LIMIT_RTOL) & ~np.isfinite(p.winding_limit[idx])
@@ -334,6 +339,7 @@ def checks(s: Setup, sub: Sub, ratio: FloatArray, move_time: FloatArray | float)
     if s.i_max is not None:
         heads[OVERDRIVE] = np.where((reasons & np.uint32(CURRENT_LIMITED)) != 0, np.inf, heads[OVERDRIVE])
     return {**w, "voltage": voltage, "voltage_fraction": fraction, "dissipation": dissipation, "rise": rise,
+            "gearhead_rms_torque": gh_rms,
             "voltage_limit": voltage_limit, "current_limit": current_limit, "margin": margin, "reasons": reasons,
             "headroom": heads, "results": res}  # fmt: skip
 
@@ -377,7 +383,8 @@ def _illinois(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: Flo
     return hi
 
 
-_ALL_LIMITS = VOLTAGE | CURRENT | SPEED | GEARHEAD_TORQUE | THERMAL | WINDING | OVERDRIVE | CURRENT_LIMITED
+_ALL_LIMITS = (VOLTAGE | CURRENT | SPEED | GEARHEAD_TORQUE | GEARHEAD_CONTINUOUS | THERMAL | WINDING | OVERDRIVE
+               | CURRENT_LIMITED)
 
 
 def shortest(s: Setup, sub: Sub, ratio: FloatArray) -> FloatArray:

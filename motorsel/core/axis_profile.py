@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from motorsel.core.load import holding_torque
+from motorsel.core.load import holding_stage_torque, holding_torque
 from motorsel.core.motor import LinearMotor
 from motorsel.core.moves import bangbang, profile_fit
 from motorsel.core.moves import profile as prof
@@ -52,6 +52,8 @@ class ProfileMove:
     clamped_time: FloatArray
     clamp_floor: FloatArray
     peak_stage_torque: FloatArray
+    stage_torque_square: FloatArray
+    holding_stage_torque: FloatArray
     rms_torque: FloatArray
     reasons: np.ndarray
     result: prof.ProfileResult
@@ -70,6 +72,8 @@ def solve(p: prof.Profile, motor: LinearMotor, chain: Chain, distance: float, mo
     with np.errstate(invalid="ignore", divide="ignore"):
         th = holding_torque(np.broadcast_to(hold, (n,)), np.broadcast_to(static_friction, (n,)), nn[-1], eb, fric)
         hc = th / np.broadcast_to(motor.torque_constant, (n,))
+        hold_st = holding_stage_torque(np.broadcast_to(hold, (n,)), np.broadcast_to(static_friction, (n,)), nn,
+                                       np.broadcast_to(chain.back_efficiency, nn.shape))  # fmt: skip
     zero = np.zeros(n)
     return ProfileMove(
         k=np.where(bad, 0.0, r.peak_voltage / v_n),
@@ -84,6 +88,8 @@ def solve(p: prof.Profile, motor: LinearMotor, chain: Chain, distance: float, mo
         clamped_time=zero,
         clamp_floor=zero,
         peak_stage_torque=r.peak_stage_torque,
+        stage_torque_square=r.rms_stage_torque**2 * np.broadcast_to(move_time, (n,)),
+        holding_stage_torque=np.where(np.isfinite(hold_st), hold_st, 0.0),
         rms_torque=r.rms_torque,
         reasons=np.where(bad, bangbang.BAD_INPUT, 0).astype(np.int64),
         result=r,

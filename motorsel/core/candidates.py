@@ -23,6 +23,7 @@ from motorsel.core.numerics import FloatArray
 from motorsel.core.spec import (
     AMBIENT_DERATING,
     COUPLINGS,
+    GEARHEAD_CONTINUOUS,
     GEARHEAD_INERTIA,
     GEARHEAD_SPEED,
     GEARHEAD_TORQUE,
@@ -138,6 +139,10 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
     speed_known = speed_known | (is_gh & gh_speed_known)
     max_torque = pair(pr.max_intermittent_torque, np.inf)
     torque_known = ~is_gh | _positive(max_torque)
+    # the RMS output torque over the cycle against the max continuous torque: with a dwell (a duty cycle)
+    cont_torque = pair(pr.max_continuous_torque, np.inf)
+    cont_known = _positive(cont_torque)
+    max_cont = np.where(is_gh & cont_known & (move.dwell is not None), cont_torque, np.inf)
     unchecked = np.zeros(n, dtype=np.uint32)
     unchecked |= np.where(speed_known, np.uint32(0), np.uint32(SPEED))
     unchecked |= np.where(unchecked_gh_speed, np.uint32(GEARHEAD_SPEED), np.uint32(0))
@@ -150,6 +155,8 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
     unchecked |= np.where(np.isfinite(tau_e) & (tau_e > INDUCTANCE_SHARE * move.move_time),
                           np.uint32(INDUCTANCE_NEGLECTED), np.uint32(0))  # fmt: skip
     unchecked |= np.where(torque_known, np.uint32(0), np.uint32(GEARHEAD_TORQUE))
+    unchecked |= np.where(is_gh & ~cont_known & (move.dwell is not None), np.uint32(GEARHEAD_CONTINUOUS),
+                          np.uint32(0))  # fmt: skip
     unchecked |= np.where(gh_inertia_known, np.uint32(0), np.uint32(GEARHEAD_INERTIA))
     if move.dwell is not None:
         # Allowed average dissipation at the move's winding resistance R: I_cont^2 R, I_cont the continuous
@@ -205,6 +212,7 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
         winding_tau=np.where(winding_known, tau_w, 1.0),
         winding_limit=winding_limit,
         rho_input=rho_in,
+        max_continuous_torque=max_cont,
     )
 
 

@@ -247,6 +247,8 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
         price=price,
         winding_temperature_rise=full(c["rise"]),
         winding_rise_limit=np.where(valid, p.winding_limit, np.inf),
+        gearhead_rms_torque=full(c["gearhead_rms_torque"]),
+        gearhead_continuous_limit=np.where(valid, p.max_continuous_torque, np.inf),
         axis=axis,
     )
 

@@ -193,6 +193,7 @@ _OP_OUTPUTS = (
     "motor_dissipation_avg",
     "winding_temperature_rise",
     "required_rated_power",
+    "gearhead_rms_torque",
 )
 
 _FLOAT_OUTPUTS = (
@@ -389,6 +390,7 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
         )  # fmt: skip
     out["min_move_time"] = min_time
 
+    out["gearhead_rms_torque"] = np.where(params.gearhead, out["gearhead_rms_torque"], 0.0)  # a gearhead's only
     reasons = out.pop("reasons") | extra
     reasons |= np.where(valid, np.uint32(0), np.uint32(BAD_DATA))
     flagged = built.flagged
@@ -427,6 +429,7 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
         torque_limit=np.where(valid, params.max_torque, np.inf),
         dissipation_limit=np.where(valid, diss_limit, np.inf),
         winding_rise_limit=np.where(valid, winding_limit, np.inf),
+        gearhead_continuous_limit=np.where(valid, params.max_continuous_torque, np.inf),
         mass=mass,
         price=price,
         **out,

@@ -18,14 +18,24 @@ import numpy as np
 
 from motorsel.core import theory
 from motorsel.core.numerics import FloatArray, ln_cosh_over_sq, tanh_over_x
-from motorsel.core.spec import CURRENT, GEARHEAD_TORQUE, OVERDRIVE, SPEED, THERMAL, VOLTAGE, WINDING, MoveSpec
+from motorsel.core.spec import (
+    CURRENT,
+    GEARHEAD_CONTINUOUS,
+    GEARHEAD_TORQUE,
+    OVERDRIVE,
+    SPEED,
+    THERMAL,
+    VOLTAGE,
+    WINDING,
+    MoveSpec,
+)
 
 LIMIT_RTOL = 1e-9
 """Relative tolerance of every limit check (``value <= limit (1 + LIMIT_RTOL)``): a candidate exactly at a
 limit, as the constrained-optimum, series-resistance and shortest-move solvers produce, is not rejected for
 rounding."""
 
-MOVE_LIMIT_BITS = VOLTAGE | CURRENT | SPEED | GEARHEAD_TORQUE | THERMAL | WINDING | OVERDRIVE
+MOVE_LIMIT_BITS = VOLTAGE | CURRENT | SPEED | GEARHEAD_TORQUE | GEARHEAD_CONTINUOUS | THERMAL | WINDING | OVERDRIVE
 """Every bit :func:`check` can set: the limits of a move (not the catalogue's BAD_DATA / FLAGGED)."""
 
 
@@ -49,6 +59,7 @@ class Candidates:
     winding_tau: FloatArray  # thermal time constant of the winding [s] (1 where unchecked)
     winding_limit: FloatArray  # T_max - T_amb [K] (inf where unchecked)
     rho_input: FloatArray  # rho from MoveSpec ("rho" / "ohm"), 0 for "none" / "auto"
+    max_continuous_torque: FloatArray  # gearhead max continuous output torque [N m] (inf: none, unknown, no dwell)
 
     def take(self, sl: slice | np.ndarray) -> Candidates:
         return Candidates(**{k: v[sl] for k, v in self.__dict__.items()})
@@ -142,6 +153,9 @@ def operating_point(
         "input_power_peak": psi_ir * scale,
         "input_power_avg": psi_iav * scale,
         "motor_dissipation_avg": dissipation,
+        # the gear transmits the load's share (1 - eta) of the motor torque k_t i at every instant (inertia
+        # only), so its RMS over the cycle is G (1 - eta) k_t I_rms, I_rms = sqrt(P_avg / R) of the motor's heat
+        "gearhead_rms_torque": ratio * ome * q0 * np.sqrt(dissipation * c.resistance) / c.nominal_voltage,
         "winding_temperature_rise": winding_rise,
         "required_rated_power": k2 * p_m,
         # for the shortest-move solver's slopes
@@ -178,6 +192,7 @@ def check(
         (CURRENT, op["peak_current"], current_limit),
         (SPEED, op["peak_speed"], c.max_speed),
         (GEARHEAD_TORQUE, op["peak_torque"], c.max_torque),
+        (GEARHEAD_CONTINUOUS, op["gearhead_rms_torque"], c.max_continuous_torque),
         (THERMAL, op["motor_dissipation_avg"], c.dissipation_limit),
         (WINDING, op["winding_temperature_rise"], c.winding_limit),
     ):

@@ -162,12 +162,32 @@ def holding_torque(
     return np.maximum(t - _arr(motor_friction), 0.0)
 
 
+def holding_stage_torque(hold: ArrayLike, static_friction: ArrayLike, cumulative_ratio: ArrayLike,
+                         back_efficiency: ArrayLike) -> FloatArray:  # fmt: skip
+    """The torque each stage transmits at its output while the motor holds the load at rest, ``(S, n)``
+    [N m, or N at a linear last stage] (>= 0).
+
+    The net static force ``F = max(|hold| - static_friction, 0)`` back-drives the stages downstream of stage
+    ``j``, each passing back its back efficiency (as in :func:`holding_torque`): ``F prod_{i > j} max(e_b,i, 0)
+    N_j / N_S`` (``cumulative_ratio`` ``N_j``: motor speed over stage ``j``'s output speed, ``(S, n)``;
+    ``back_efficiency`` ``(S, n)``).  Zero downstream of nothing: a self-locking stage after ``j`` holds it.
+    """
+    nn = _arr(cumulative_ratio)
+    eb = np.maximum(np.broadcast_to(_arr(back_efficiency), nn.shape), 0.0)
+    net = np.maximum(np.abs(_arr(hold)) - _arr(static_friction), 0.0)
+    after = np.ones(nn.shape)  # prod_{i > j} e_b,i
+    for j in range(nn.shape[0] - 2, -1, -1):
+        after[j] = after[j + 1] * eb[j + 1]
+    return net * after * nn / nn[-1]
+
+
 __all__ = [
     "DIRECTIONS",
     "STANDARD_GRAVITY",
     "LoadForces",
     "coulomb_friction",
     "gravity_force",
+    "holding_stage_torque",
     "holding_torque",
     "load_forces",
     "normal_force",

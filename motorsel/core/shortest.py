@@ -80,6 +80,7 @@ def _log_usage_slope(c, eta, ome, ratio, rho, t, distance, move) -> tuple[np.nda
         (op["peak_current"], current_limit, s_i),
         (op["peak_speed"], c.max_speed, s_w),
         (op["peak_torque"], c.max_torque, s_i),
+        (op["gearhead_rms_torque"], c.max_continuous_torque, 0.5 * s_d),  # sqrt of the dissipation
         (diss, c.dissipation_limit, s_d),
         (op["winding_temperature_rise"], c.winding_limit, rise_slope),
         (op["voltage_fraction"], overdrive_limit, s_k),

@@ -50,6 +50,7 @@ GEARHEAD_SPEED = 1 << 18  # only ever an ``unchecked`` bit: the gearhead's max i
 INDUCTANCE = 1 << 19  # only ever an ``unchecked`` bit: the winding inductance is not given
 INDUCTANCE_NEGLECTED = 1 << 20  # only ever an ``unchecked`` bit: L / R above INDUCTANCE_SHARE of the move time
 NO_SOLUTION = 1 << 21  # the move solver found no accurate solution (an input at the edge of the accepted range)
+GEARHEAD_CONTINUOUS = 1 << 22  # the gearhead's RMS output torque over the cycle above its max continuous torque
 INDUCTANCE_SHARE = 0.05
 """The share of the move time above which the electrical time constant ``L / R`` the model neglects is flagged:
 the current then lags the voltage by a visible part of the move, and the voltage the move needs is understated
@@ -70,6 +71,7 @@ REASON_TEXT: dict[int, str] = {
     CURRENT: "peak current above the drive limit",
     SPEED: "peak speed above the max speed (the motor's, or the gearhead's input)",
     GEARHEAD_TORQUE: "peak output torque above the gearhead's max intermittent torque",
+    GEARHEAD_CONTINUOUS: "RMS output torque over the cycle above the gearhead's max continuous torque",
     THERMAL: "average dissipation above the motor's thermal limit",
     NO_SERIES_RESISTANCE: "no series resistance makes it feasible",
     GEARHEAD_INERTIA: "gearhead input inertia (not given: taken as zero, the paper's assumption)",
@@ -94,6 +96,7 @@ SHORT_TEXT: dict[int, str] = {
     CURRENT: "peak current",
     SPEED: "max speed",
     GEARHEAD_TORQUE: "gearhead torque",
+    GEARHEAD_CONTINUOUS: "gearhead continuous torque",
     THERMAL: "heat",
     GEARHEAD_INERTIA: "gearhead inertia",
     WINDING: "winding temperature",
@@ -113,6 +116,7 @@ REASON_ARRAYS: dict[int, tuple[str, str]] = {
     CURRENT: ("peak_current", "current_limit"),
     SPEED: ("peak_speed", "speed_limit"),
     GEARHEAD_TORQUE: ("peak_torque", "torque_limit"),
+    GEARHEAD_CONTINUOUS: ("gearhead_rms_torque", "gearhead_continuous_limit"),
     THERMAL: ("motor_dissipation_avg", "dissipation_limit"),
     WINDING: ("winding_temperature_rise", "winding_rise_limit"),
 }
@@ -452,6 +456,8 @@ class EngineResult:
     price: F  # motor price (nan if unknown, and for gearhead candidates)
     winding_temperature_rise: F  # [K] peak winding temperature above ambient at the end of a move (see WINDING)
     winding_rise_limit: F  # [K] T_max - T_amb (inf if the datasheet lacks tau_w, R_wh or T_max)
+    gearhead_rms_torque: F  # [N m] RMS gearhead output torque over the cycle (moves, dwells: holding); 0 if none
+    gearhead_continuous_limit: F  # [N m] its max continuous torque (inf: not a gearhead, not given, or no dwell)
     axis: AxisResult | None = None  # the real axis's own quantities (None for the paper's bare inertia)
     ratings: Ratings | None = None  # RMS, continuous rating, hot winding (set by engine.evaluate)
 

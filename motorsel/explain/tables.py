@@ -45,6 +45,7 @@ _LIMIT_ROWS = (
     (eng.CURRENT, "peak current", "peak_current", "current_limit"),
     (eng.SPEED, "peak motor speed", "peak_speed", "speed_limit"),
     (eng.GEARHEAD_TORQUE, "gearhead peak torque", "peak_torque", "torque_limit"),
+    (eng.GEARHEAD_CONTINUOUS, "gearhead RMS torque over the cycle", "gearhead_rms_torque", "gearhead_continuous_limit"),
     (eng.THERMAL, "average motor dissipation", "motor_dissipation_avg", "dissipation_limit"),
     (eng.WINDING, "winding temperature rise in a move", "winding_temperature_rise", "winding_rise_limit"),
 )
@@ -57,7 +58,7 @@ def _limits(cand: dict[str, Any], res: eng.EngineResult) -> list[dict[str, Any]]
     for bit, label, value_name, limit_name in _LIMIT_ROWS:
         value = float(getattr(res, value_name)[0])
         limit = float(getattr(res, limit_name)[0])
-        if bit == eng.GEARHEAD_TORQUE and coupling != "gearhead":
+        if bit in (eng.GEARHEAD_TORQUE, eng.GEARHEAD_CONTINUOUS) and coupling != "gearhead":
             status = "none"
         elif unchecked & bit:
             status = "unchecked"

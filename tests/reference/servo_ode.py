@@ -22,6 +22,7 @@ from reference.axis_ode import Axis, Simulated, _torques
 @dataclass
 class ServoSimulated(Simulated):
     clamped_time: float = 0.0  # time at the current limit
+    stage0_square: float = 0.0  # int T_0^2 dt: stage 0's (the gearhead's) output torque squared over the move
 
 
 def current(ax: Axis, s: float, k: float, i_max: float, w: float) -> float:
@@ -59,10 +60,10 @@ def simulate(ax: Axis, k: float, i_max: float, t_switch: float, t_guess: float) 
         def f(_t: float, y: np.ndarray) -> list[float]:
             w = max(y[1], 0.0)
             i = current(ax, s, k, i_max, w)
-            a, _ = state(ax, k_t * i, w)
+            a, outs = state(ax, k_t * i, w)
             p = (r * i + k_e * w) * i
             at_limit = abs(s * k * ax.nominal_voltage - k_e * w) / r >= i_max
-            return [w, a, max(p, 0.0), -min(p, 0.0), i * i * r, 1.0 if at_limit else 0.0]
+            return [w, a, max(p, 0.0), -min(p, 0.0), i * i * r, 1.0 if at_limit else 0.0, outs[0] * outs[0]]
 
         return f
 
@@ -114,7 +115,7 @@ def simulate(ax: Axis, k: float, i_max: float, t_switch: float, t_guess: float) 
                 events.append(ev_stop)
             sol = solve_ivp(rhs_for(s), (t, t1), y, method="DOP853", rtol=1e-12,
                             atol=[1e-15 * max(abs(y[0]), w_scale * (t1 - t0)), 1e-15 * w_scale, e_tol, e_tol, e_tol,
-                                  1e-15 * (t1 - t0)],
+                                  1e-15 * (t1 - t0), 1e-20 * (t1 - t0)],
                             events=events)  # fmt: skip
             assert sol.status >= 0, sol.message
             t, y = float(sol.t[-1]), sol.y[:, -1].copy()
@@ -133,7 +134,7 @@ def simulate(ax: Axis, k: float, i_max: float, t_switch: float, t_guess: float) 
                 t, y = float(sol2.t[-1]), sol2.y[:, -1].copy()
         return t, y, False
 
-    y = np.zeros(6)
+    y = np.zeros(7)
     t, y, _ = run(1.0, 0.0, t_switch, y, stop=False)
     w_s = float(y[1])
     t_end, y_end, stopped = run(-1.0, t, t + t_guess, y, stop=True)
@@ -148,4 +149,5 @@ def simulate(ax: Axis, k: float, i_max: float, t_switch: float, t_guess: float) 
         copper_loss=float(y_end[4]),
         peak_stage_torque=peak["st"],
         clamped_time=float(y_end[5]),
+        stage0_square=float(y_end[6]),
     )

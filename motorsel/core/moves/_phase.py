@@ -434,13 +434,9 @@ def eval_tx(ph: Phase, w: FloatArray, lgap: FloatArray | None = None) -> tuple[F
     return pick(ph.cum_t, idx) + t, pick(ph.cum_x, idx) + x, h
 
 
-def seg_moments(s: float, alpha, beta, j_eff, l_eff, c_eff, w_a, w_b, k_t, log_ome=None):
-    """Over a segment: time, angle, charge ``int i dt`` [C] and ``int i^2 dt`` [A^2 s].
-
-    With ``k_t i = J u + lambda``, ``lambda = L + C w``, ``u = dw/dt``:
-    ``int i dt = (J s dw + L t + C x) / k_t`` and
-    ``int i^2 dt = (J^2 int u^2 dt + 2 J int u lambda dt + int lambda^2 dt) / k_t^2``.
-    """
+def seg_txw2(s: float, alpha, beta, w_a, w_b, log_ome=None):
+    """Over a segment: time, angle ``int w dt`` and ``int w^2 dt`` (and ``u_a``, ``dw``, ``nz`` for
+    :func:`seg_moments`)."""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         u_a = alpha - beta * w_a
         dw = w_b - w_a
@@ -453,6 +449,17 @@ def seg_moments(s: float, alpha, beta, j_eff, l_eff, c_eff, w_a, w_b, k_t, log_o
         t = inv * l1
         x = inv * (w_a * l1 + dw * l2)
         w2 = inv * (w_a * w_a * l1 + 2.0 * w_a * dw * l2 + dw * dw * l3)
+    return t, x, w2, u_a, dw, nz
+
+
+def seg_moments(s: float, alpha, beta, j_eff, l_eff, c_eff, w_a, w_b, k_t, log_ome=None):
+    """Over a segment: time, angle, charge ``int i dt`` [C] and ``int i^2 dt`` [A^2 s].
+
+    With ``k_t i = J u + lambda``, ``lambda = L + C w``, ``u = dw/dt``:
+    ``int i dt = (J s dw + L t + C x) / k_t`` and
+    ``int i^2 dt = (J^2 int u^2 dt + 2 J int u lambda dt + int lambda^2 dt) / k_t^2``.
+    """
+    t, x, w2, u_a, dw, nz = seg_txw2(s, alpha, beta, w_a, w_b, log_ome)
     # (an unbounded segment of an extreme input gives inf and nan here: the caller rejects such a move)
     with np.errstate(under="ignore", invalid="ignore", over="ignore"):
         u_b = alpha - beta * w_b if log_ome is None else np.where(nz, u_a * np.exp(np.where(nz, log_ome, 0.0)), u_a)

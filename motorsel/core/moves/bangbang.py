@@ -45,11 +45,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from motorsel.core.load import holding_torque
+from motorsel.core.load import holding_stage_torque, holding_torque
 from motorsel.core.motor import LinearMotor
 from motorsel.core.moves import _phase as ph
 from motorsel.core.moves import _root
 from motorsel.core.moves._root import BAD_INPUT, CLAMP, HOLD, JAM, LOAD, NO_CONVERGENCE, SEGMENTS
+from motorsel.core.moves._stage import stage_square_to
 from motorsel.core.numerics import FloatArray
 from motorsel.core.transmission import Chain
 
@@ -86,6 +87,10 @@ class BangBangResult:
     copper_loss : [J] ``int i^2 R dt``.
     holding_torque : [N m] motor torque to hold at rest after the move; holding_current : [A].
     peak_stage_torque : (S, n) [N m or N] largest ``|torque|`` each stage delivers at its output.
+    stage_torque_square : (S, n) ``int T_j^2 dt`` over the move of the torque each stage delivers at its output
+        (row 0: a gearhead's output torque; its RMS over a cycle with it).
+    holding_stage_torque : (S, n) [N m or N] the torque each stage transmits at rest holding the load after the
+        move (:func:`motorsel.core.load.holding_stage_torque`).
     accel_speed, accel_time, accel_current : (M1 + 1, n) regime-segment boundaries of the accelerating
         phase (speed [rad/s], time [s], current [A]), from rest to the switch; unused rows repeat the switch.
     brake_speed, brake_time, brake_current : (M2 + 1, n) the same for the braking phase, from the switch to
@@ -116,6 +121,8 @@ class BangBangResult:
     holding_torque: FloatArray
     holding_current: FloatArray
     peak_stage_torque: FloatArray
+    stage_torque_square: FloatArray
+    holding_stage_torque: FloatArray
     accel_speed: FloatArray
     accel_time: FloatArray
     accel_current: FloatArray
@@ -274,6 +281,9 @@ def solve(
     with np.errstate(invalid="ignore", divide="ignore"):
         th = holding_torque(hld, sfr, nn_last, eb_prod, r.friction)
     th = np.where(ok & np.isfinite(th), th, 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        hold_st = holding_stage_torque(hld, sfr, r.nn, r.gb)
+    hold_st = np.where(ok & np.isfinite(hold_st), hold_st, 0.0)
     reasons |= np.where(ok & (th > kmax * r.stall * (1.0 + 1e-12)), HOLD, 0)
     if r.clamp is not None:
         reasons |= np.where(ok & (th > r.clamp * (1.0 + 1e-12)), CLAMP, 0)
@@ -295,7 +305,7 @@ def solve(
     floor = np.where(ok & ~weak & np.isfinite(floor), floor, 0.0)
     full["current_limit"] = np.where(ok & np.isfinite(i_max), i_max, np.inf)  # inf: the voltage drive
     return BangBangResult(k_min=k_min, clamp_floor=floor, holding_torque=th, holding_current=hc, reasons=reasons,
-                          **full)  # fmt: skip
+                          holding_stage_torque=hold_st, **full)  # fmt: skip
 
 
 def _join(parts: list[dict]) -> dict:
@@ -380,6 +390,7 @@ def _finish(r: ph.Reflected, v_n: FloatArray, res: FloatArray, k: FloatArray, ev
         "energy_returned": returned,
         "copper_loss": res * (sq1 + sq2),
         "peak_stage_torque": peak_st,
+        "stage_torque_square": stage_square_to(ev.p1, w_s, r.nn, ev.lgap) + stage_square_to(ev.p2, w_s, r.nn),
         "accel_speed": a_w,
         "accel_time": a_t,
         "accel_current": np.minimum((u - ke * a_w) / res, i_cap),
