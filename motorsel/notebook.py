@@ -45,6 +45,7 @@ LIMIT_DISPLAY: dict[str, tuple[str, str, float]] = {
     "peak current": ("current", "A", 1.0),
     "peak motor speed": ("speed", "rpm", RPM),
     "gearhead peak torque": ("gearhead torque", "mN·m", 1e3),
+    "gearhead RMS torque over the cycle": ("gearhead T rms", "mN·m", 1e3),
     "average motor dissipation": ("heat", "W", 1.0),
     "winding temperature rise in a move": ("winding", "K", 1.0),
 }

@@ -137,8 +137,9 @@ def test_ranking_order_matches_its_key(mv, objective, vmax, imax) -> None:
     res = evaluate(MoveSpec(**mv, objective=objective, voltage_max=vmax, current_max=imax, dwell=0.1), cat)
     assume(np.count_nonzero(res.feasible) >= 2)  # an order of 0 or 1 candidates checks nothing
     assert sorted(res.order.tolist()) == np.flatnonzero(res.feasible).tolist()
+    mi = res.motor_index
     key = {
-        "rated": res.P_m,
+        "rated": 0.25 * cat.motors.stall_torque[mi] * cat.motors.no_load_speed[mi],  # the datasheet's P_m at 25 degC
         "peak": res.input_power_peak,
         "average": res.motor_dissipation_avg,
         "time": res.min_move_time,

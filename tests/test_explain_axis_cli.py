@@ -22,7 +22,7 @@ CASES = {
     "vertical_lift": ("FAULHABER", "3056K024B", ["up", "down"]),
     "belt_axis": ("T-MOTOR", "G40_KV070", ["up"]),
     "rack_gantry": ("Allied Motion", "HT02302-A00", ["up"]),
-    "robot_arm": ("T-MOTOR", "G40_KV070", ["up", "down"]),
+    "robot_arm": ("maxon", "283838", ["up", "down"]),  # the warm winding ranks it first (docs/drives.md)
 }
 
 

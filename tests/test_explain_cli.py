@@ -96,11 +96,13 @@ def test_out_is_a_file(bundled_db_url: str, move_file: Path) -> None:  # noqa: F
 def test_verdict_names_what_was_not_checked(bundled_db_url: str) -> None:  # noqa: F811
     """Issue 11: a feasible candidate with unchecked limits is not just "feasible"."""
     examples = Path(__file__).resolve().parents[1] / "data" / "examples"
-    res = run("FAULHABER", "1741U024CXR", examples / "pick_and_place.toml", "--gearhead", "FAULHABER",
-              "17_1_R15:1", "--db", bundled_db_url)  # fmt: skip
+    # (FAULHABER's first on this move; with its winding warm the 1741U024CXR of earlier needs more than its
+    # nominal voltage and is out)
+    res = run("FAULHABER", "2237S012CXR", examples / "pick_and_place.toml", "--gearhead", "FAULHABER",
+              "22F_R16:1", "--db", bundled_db_url)  # fmt: skip
     assert res.exit_code == 0, res.output
-    data = json.loads(run("FAULHABER", "1741U024CXR", examples / "pick_and_place.toml", "--gearhead", "FAULHABER",
-                          "17_1_R15:1", "--db", bundled_db_url, "--json").stdout)  # fmt: skip
+    data = json.loads(run("FAULHABER", "2237S012CXR", examples / "pick_and_place.toml", "--gearhead", "FAULHABER",
+                          "22F_R16:1", "--db", bundled_db_url, "--json").stdout)  # fmt: skip
     assert data["candidate"]["feasible"] and len(data["candidate"]["unchecked"]) == 4
     assert ("Verdict: feasible, 4 limits not checked: gearhead inertia, winding temperature, ambient derating, "
             "gearhead input speed") in res.stdout.replace("\n", " ")  # fmt: skip

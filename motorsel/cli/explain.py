@@ -176,7 +176,8 @@ def limits_table(ex: Explanation) -> Any:
     for col in ("check", "value", "limit", "margin", "status"):
         lt.add_column(col, justify="left" if col in ("check", "status") else "right")
     fmt = {"supply voltage": ("V", 1.0), "peak current": ("A", 1.0), "peak motor speed": ("rpm", _RPM),
-           "gearhead peak torque": ("N·m", 1.0), "average motor dissipation": ("W", 1.0),
+           "gearhead peak torque": ("N·m", 1.0), "gearhead RMS torque over the cycle": ("N·m", 1.0),
+           "average motor dissipation": ("W", 1.0),
            "winding temperature rise in a move": ("K", 1.0)}  # fmt: skip
     colour = {"ok": "green", "exceeded": "red", "unchecked": "yellow", "none": "dim"}
     for row in ex.limits:

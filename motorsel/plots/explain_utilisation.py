@@ -24,6 +24,7 @@ _LABELS = {
     "peak current": "peak current",
     "peak motor speed": "speed (motor, gearhead input)",
     "gearhead peak torque": "gearhead peak torque",
+    "gearhead RMS torque over the cycle": "gearhead continuous torque",
     "winding temperature rise in a move": "winding rise in a move",
 }
 
@@ -74,7 +75,7 @@ def figure_utilisation(ex: Explanation) -> Figure:
             hatched = r["status"] == "unchecked"
             ax.barh(y, 100 * top, color="none", edgecolor="0.6", hatch="///" if hatched else None, lw=0.6,
                     ls="-" if hatched else ":", label=label("not checked") if hatched else "_")  # fmt: skip
-            none = "no gearhead" if r["label"] == "gearhead peak torque" and ex.candidate["coupling"] != "gearhead" \
+            none = "no gearhead" if r["label"].startswith("gearhead") and ex.candidate["coupling"] != "gearhead" \
                 else "no limit given"
             ax.text(2, y, "not checked (the catalogue lacks the value)" if hatched else none,
                     va="center", fontsize=8, color="0.3")  # fmt: skip
