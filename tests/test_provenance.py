@@ -18,7 +18,10 @@ from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS,
 from motorsel.catalog.parse import parse_file
 from motorsel.catalog.provenance import SourcesText, compact_sources, dumps, expand_sources
 from motorsel.catalog.records import CheckResult
-from motorsel.catalog.store import _check_dicts, _checks_json, _new_row, _record_row, store_parsed
+from motorsel.catalog.store import _record_row, store_parsed
+from motorsel.catalog.store_rows import check_dicts as _check_dicts
+from motorsel.catalog.store_rows import checks_json as _checks_json
+from motorsel.catalog.store_rows import new_row as _new_row
 
 FULL = {
     "stall_torque": {"raw": "14600", "unit": "mNm", "column": "Stall torque [mNm]", "derived": False, "note": "",
@@ -34,7 +37,7 @@ FULL = {
 
 def test_checks_json_is_what_json_dumps_writes():
     from motorsel.catalog.records import CheckResult
-    from motorsel.catalog.store import _checks_json
+    from motorsel.catalog.store_rows import checks_json as _checks_json
 
     checks = [CheckResult("power", 0.1 + 0.2, 3.0, 1e-300, True, "ok: µ \"q\""),
               CheckResult("back_emf", None, float("nan"), float("inf"), None, "not checked"),

@@ -68,6 +68,21 @@ def run_checks(fields: dict[str, FieldValue]) -> list[CheckResult]:
     voltage, _ = _value(fields, "nominal_voltage")  # V
     resistance, _ = _value(fields, "terminal_resistance")  # ohm
     k_t, _ = _value(fields, "torque_constant")  # N m / A
+    return check_values(inertia, speed, speed_derived, torque, torque_derived, t_m, voltage, resistance, k_t)
+
+
+def check_values(
+    inertia: float | None,
+    speed: float | None,
+    speed_derived: bool,
+    torque: float | None,
+    torque_derived: bool,
+    t_m: float | None,
+    voltage: float | None,
+    resistance: float | None,
+    k_t: float | None,
+) -> list[CheckResult]:
+    """:func:`run_checks` of the values themselves (None = not given; ``*_derived``: motorsel derived the value)."""
     out = []
     # 1. T_m = I_m N / Q_mo
     if torque_derived:
@@ -97,3 +112,49 @@ def run_checks(fields: dict[str, FieldValue]) -> list[CheckResult]:
         if result.ratio is not None and result.ratio - result.ratio != 0.0:
             result.ratio = None
     return out
+
+
+_TOLERANCE_TEXT = {name: f"{tol * 100:.0f}" for name, tol in TOLERANCES.items()}
+_WHAT = {"time_constant": "datasheet T_m / (I_m*N_m_inf/Q_mo)", "power": "Q_mo*N_m_inf / (V^2/R)",
+         "back_emf": "k_t*N_m_inf / V"}  # fmt: skip
+
+
+def _plain_json(name: str, value: float, expected: float) -> tuple[str, bool] | None:
+    """One check's stored JSON and whether it passed, when :func:`_result` makes it with every number finite."""
+    if not (expected > 0 and value > 0):
+        return None
+    ratio = value / expected
+    if not (math.isfinite(value) and math.isfinite(expected) and math.isfinite(ratio) and ratio > 0):
+        return None
+    tol = TOLERANCES[name]
+    passed = 1.0 / (1.0 + tol) <= ratio <= 1.0 + tol
+    pct = (ratio - 1.0) * 100.0
+    return (
+        f'{{"name":"{name}","value":{value!r},"expected":{expected!r},"ratio":{ratio!r},"passed":'
+        f'{"true" if passed else "false"},"message":"{"ok" if passed else "FAILED"}: {_WHAT[name]} ratio '
+        f'{ratio:.4g} ({pct:+.1f} %, tolerance {_TOLERANCE_TEXT[name]} %)"}}'
+    ), passed
+
+
+def plain_checks_json(
+    inertia: float | None,
+    speed: float | None,
+    torque: float | None,
+    t_m: float | None,
+    voltage: float | None,
+    resistance: float | None,
+    k_t: float | None,
+) -> tuple[str, bool] | None:
+    """The stored JSON of :func:`check_values` (nothing derived) and whether a check failed, written directly when
+    all three checks are made with finite numbers (the common case), else None (``tests/test_import_fast.py``
+    compares it with ``checks_json(check_values(...))`` of :mod:`motorsel.catalog.store_rows`)."""
+    if None in (inertia, speed, torque, t_m, voltage, resistance, k_t) or not torque or not resistance:
+        return None
+    assert inertia is not None and speed is not None and torque is not None and t_m is not None
+    assert voltage is not None and resistance is not None and k_t is not None
+    one = _plain_json("time_constant", t_m, inertia * speed / torque)
+    two = _plain_json("power", torque * speed, voltage * voltage / resistance)
+    three = _plain_json("back_emf", k_t * speed, voltage)
+    if one is None or two is None or three is None:
+        return None
+    return f"[{one[0]},{two[0]},{three[0]}]", not (one[1] and two[1] and three[1])

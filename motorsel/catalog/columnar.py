@@ -43,19 +43,30 @@ def _plain_numbers(texts: list[str]) -> list[float] | None:
 
 def fast_values(cols: Columns, rows: list[list[str]]) -> list[tuple[Any, ...]]:
     """Per row, per plan entry of ``cols``: the SI value when the cell takes the fast path, else None."""
+    columns = fast_columns(cols, rows)
+    return [row_values(columns, r) for r in range(len(rows))]
+
+
+def row_values(columns: list[list[Any] | None], r: int) -> tuple[Any, ...]:
+    """Row ``r`` of :func:`fast_columns` (as :func:`fast_values` gives it)."""
+    return tuple(None if c is None else c[r] for c in columns)
+
+
+def fast_columns(cols: Columns, rows: list[list[str]]) -> list[list[Any] | None]:
+    """Per plan entry of ``cols``: the column of SI values of the cells that take the fast path (None for the
+    others), or None when no cell of that entry does (not a plain number column)."""
     n = cols.n
-    none = [None] * len(rows)
     if not rows or not any(cols.columnar):
-        return [(None,) * len(cols.plan)] * len(rows)
+        return [None] * len(cols.plan)
     pad = [""] * n  # a row of another length is refused by row_record before any value is used
     table = list(zip(*[r if len(r) == n else pad for r in rows], strict=True))
     not_given = cols.prof.not_given
     match = NUMBER.match
-    out: list[list[Any]] = []
+    out: list[list[Any] | None] = []
     for entry in cols.plan:
         i, _name, _aux, fast, scale, offset, lo, hi, lo_open, zero_ng = entry[:10]
         if not fast or not cols.columnar[entry[14]]:
-            out.append(none)
+            out.append(None)
             continue
         texts = list(map(str.strip, table[i]))
         given = texts if not_given.isdisjoint(texts) else [t for t in texts if t not in not_given]
@@ -79,4 +90,4 @@ def fast_values(cols: Columns, rows: list[list[str]]) -> list[tuple[Any, ...]]:
                     continue
             column.append(None)
         out.append(column)
-    return list(zip(*out, strict=True))
+    return out

@@ -27,8 +27,9 @@ from pathlib import Path
 from typing import Literal
 
 from motorsel.catalog.cells import RowError, row_message
-from motorsel.catalog.columnar import fast_values
+from motorsel.catalog.columnar import fast_columns, row_values
 from motorsel.catalog.detect import MOTORSEL_PROFILE_NAME, detect, motorsel_profile
+from motorsel.catalog.fastrows import FastPlan, fast_records
 from motorsel.catalog.locate import bundled_files, locate_catalogs_dir
 from motorsel.catalog.profiles import AUX_FIELDS, get_profile
 from motorsel.catalog.records import CompatRecord, MemorySeen, ParsedFile, Record, Rejected, SeenIndex
@@ -100,10 +101,12 @@ class Datasheet:
         self.profile = prof.source if user_path else prof.name
         self.table: Literal["motor", "gearhead", "compatibility"] = prof.table
         self._cols: Columns | None = None
+        self._fast: FastPlan | None = None
         if prof.table != "compatibility":
             if header_line != 1:
                 raise CatalogError(f"{name}: the header must be on line 1, found it on line {header_line}")
             self._cols = Columns(prof, header, name)
+            self._fast = FastPlan.of(self._cols, name)
         # a row key made of the part number's one column (and constant text) repeats exactly when the part number
         # does, which is checked first: no need to look the key up (half the duplicate index's work)
         pn_cols = re.findall(r"\{([^{}]+)\}", prof.part_number or "")
@@ -133,7 +136,7 @@ class Datasheet:
         duplicate, which only the caller can see, is reported first).
         """
         self.rejected, self.skipped, self.n_rows = [], [], 0
-        prof, cols = self.prof, self._cols
+        prof, cols, plan = self.prof, self._cols, self._fast
         skips = cols is not None and bool(cols.skip)
         pattern = re.compile(prof.key_pattern) if prof.key_pattern else None
         fields_of = {**prof.field_table(), **AUX_FIELDS}
@@ -145,10 +148,12 @@ class Datasheet:
                 next(rows)  # the header
             while True:
                 batch, failure = _read_batch(rows, size)
-                if cols is not None:  # the batch's plain number cells, a column at a time
+                if cols is not None:  # the batch's plain number cells, a column at a time; its rows, if it can
                     cells = prepared(cols, [row for _, row in batch])
-                    values = fast_values(cols, cells)
+                    columns = fast_columns(cols, cells)
                     clean = clean_rows(cells)
+                    fast = [None] * len(batch) if plan is None else \
+                        fast_records(plan, cols, [line for line, _ in batch], cells, columns, clean)  # fmt: skip
                 for k, (line, row) in enumerate(batch):
                     self.n_rows += 1
                     try:
@@ -156,8 +161,10 @@ class Datasheet:
                             buf.append(compat_row(pattern, prof.key_pattern, line, row))
                         elif skips and (hit := cols.skip_rule(row)) is not None:
                             self.skipped.append(Rejected(line, *hit))
+                        elif fast[k] is not None:
+                            buf.append(fast[k])
                         else:
-                            rec, aux = read_row(cols, line, cells[k], values[k], clean)
+                            rec, aux = read_row(cols, line, cells[k], row_values(columns, k), clean)
                             derive_and_check(rec, aux, fields_of)
                             buf.append(rec)
                     except RowError as err:

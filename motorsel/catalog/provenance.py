@@ -107,6 +107,10 @@ class SourcesText:
         """The whole ``sources`` text from entries built with :meth:`fragments` and :data:`encode_raw`."""
         return self._head + str(line) + ',"fields":{' + ",".join(entries) + "}}"
 
+    def joined(self, line: int, body: str) -> str:
+        """:meth:`text` of entries already joined with ``,``."""
+        return self._head + str(line) + ',"fields":{' + body + "}}"
+
     def extra(self, extra: dict[str, str]) -> str:
         """``dumps(extra)`` of a row's unmapped cells (column -> text), the column names' JSON made once a file."""
         keys = self._extra_keys

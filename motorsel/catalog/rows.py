@@ -159,6 +159,10 @@ class Columns:
             return before + row[i].strip() + after
         return "".join(before + (row[i].strip() if i >= 0 else "") for before, i in parts)
 
+    def index_of(self, column: str) -> int:
+        """The index of ``column`` (a profile's spelling) in the file's rows."""
+        return self.index[_norm(column)]
+
     def cell(self, row: list[str], column: str) -> str:
         """The text of ``column`` (a profile's spelling) in ``row``."""
         return row[self.index[_norm(column)]]

@@ -37,15 +37,15 @@ from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any, Literal
 
 from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS
-from motorsel.catalog.provenance import SourcesText, compact_sources, encode_raw, expand_sources
-from motorsel.catalog.provenance import dumps as _dumps
+from motorsel.catalog.provenance import SourcesText, compact_sources, expand_sources
 from motorsel.catalog.records import StoreResult
 from motorsel.catalog.seen import SeenTable, WrittenOrSeen, batched
+from motorsel.catalog.store_rows import check_dicts, insert_sql, new_row
 
 if TYPE_CHECKING:
     from sqlalchemy.engine import Connection, Engine
 
-    from motorsel.catalog.records import CheckResult, Record, RowSource
+    from motorsel.catalog.records import Record, RowSource
 
 #: Test hook: seconds to sleep inside the write transaction, after the rows are written, before commit.
 SLEEP_HOOK_ENV = "MOTORSEL_TEST_STORE_SLEEP"
@@ -253,30 +253,6 @@ def _insert_batch(conn: Connection, parsed: RowSource) -> int:
 
 
 # ------------------------------------------------------------------------------------------ motors, gearheads
-def _check_dicts(checks: list[CheckResult]) -> list[dict[str, Any]]:
-    # as dataclasses.asdict, without its deep copy (the fields are floats, bools, None and str)
-    return [{"name": c.name, "value": c.value, "expected": c.expected, "ratio": c.ratio, "passed": c.passed,
-             "message": c.message} for c in checks]  # fmt: skip
-
-
-_JSON_BOOL = {None: "null", True: "true", False: "false"}
-
-
-def _checks_json(checks: list[CheckResult]) -> str:
-    """``_dumps(_check_dicts(checks))``, written directly (the float fields' text is all the work): a finite
-    number as its ``repr`` (``v - v == 0.0`` only for a finite one), NaN and infinities as ``json.dumps`` does."""
-    out = []
-    for c in checks:
-        v, e, r = c.value, c.expected, c.ratio
-        out.append(
-            f'{{"name":{encode_raw(c.name)},"value":{"null" if v is None else repr(v) if v - v == 0.0 else _dumps(v)},'
-            f'"expected":{"null" if e is None else repr(e) if e - e == 0.0 else _dumps(e)},'
-            f'"ratio":{"null" if r is None else repr(r) if r - r == 0.0 else _dumps(r)},'
-            f'"passed":{_JSON_BOOL[c.passed]},"message":{encode_raw(c.message)}}}'
-        )
-    return "[" + ",".join(out) + "]"
-
-
 def _record_row(rec: Record, columns: tuple[str, ...], file_name: str) -> tuple[dict[str, Any], dict[str, Any]]:
     """(values, sources) of one record: column -> SI value, field -> provenance."""
     values: dict[str, Any] = {}
@@ -343,7 +319,7 @@ def _recheck(values: dict[str, Any], sources: dict[str, Any]) -> tuple[list[dict
         if v is not None
     }
     results = run_checks(fields)
-    return _check_dicts(results), any(c.passed is False for c in results)
+    return check_dicts(results), any(c.passed is False for c in results)
 
 
 def _merged_extra(old: dict[str, Any] | None, sources: dict[str, Any], rec: Record, file_name: str) -> dict[str, Any]:
@@ -351,46 +327,6 @@ def _merged_extra(old: dict[str, Any] | None, sources: dict[str, Any], rec: Reco
     if old is None or all(src.get("file") == file_name for src in sources.values()):
         return dict(rec.extra)
     return {**(old["extra"] or {}), **rec.extra}
-
-
-def _insert_sql(conn: Connection, table: Any, names: list[str]) -> str:
-    """A plain ``INSERT`` of ``names`` with the driver's positional placeholders (rows passed as tuples)."""
-    mark = "?" if conn.dialect.paramstyle == "qmark" else "%s"
-    prep = conn.dialect.identifier_preparer
-    return (f"INSERT INTO {prep.format_table(table)} ({', '.join(prep.quote(n) for n in names)}) "
-            f"VALUES ({', '.join([mark] * len(names))})")  # fmt: skip
-
-
-def _new_row(
-    rec: Record, columns: tuple[str, ...], sources: SourcesText, batch_id: int, is_motor: bool
-) -> tuple[Any, ...]:
-    """The row to insert for a record with no stored row, as a tuple in :func:`_store_rows`'s column order
-    (JSON columns serialised here, sources in layout 2 of :mod:`motorsel.catalog.provenance`)."""
-    fields = rec.fields
-    values: list[Any] = []
-    entries: list[str] = []
-    derived: list[str] = []
-    cached, fragments, encode = sources.cache.get, sources.fragments, encode_raw
-    value, entry = values.append, entries.append
-    for name, fv in zip(columns, map(fields.get, columns), strict=True):
-        if fv is None:
-            value(None)
-            continue
-        v = fv.value
-        if v != v:  # NaN never stored: "not given"
-            v = None
-        value(v)
-        if v is not None:
-            key = (name, fv.unit, fv.column, fv.derived, fv.note)
-            before, after, empty = cached(key) or fragments(*key)
-            entry(before + encode(fv.raw) + after if fv.raw else empty)
-            if fv.derived:
-                derived.append(name)
-    values += [batch_id, rec.line, rec.key, _dumps(sorted(derived)), sources.text(rec.line, entries)]
-    values.append(sources.extra(rec.extra))
-    if is_motor:
-        values += [_checks_json(rec.checks), rec.flagged]
-    return tuple(values)
 
 
 def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: StoreResult, index: SeenTable) -> None:
@@ -412,7 +348,7 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
     insert_names = [*columns, "batch_id", "line", "row_key", "derived", "sources", "extra"]
     if is_motor:
         insert_names += ["checks", "flagged"]
-    insert = _insert_sql(conn, table, insert_names)
+    insert = insert_sql(conn, table, insert_names)
     sources = SourcesText(file_name)
 
     seen = WrittenOrSeen(index)
@@ -436,7 +372,7 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
         for rec in records:
             old = existing.get((rec.vendor, rec.part_number))
             if old is None:
-                inserts.append(_new_row(rec, columns, sources, batch_id, is_motor))
+                inserts.append(new_row(rec, columns, sources, batch_id, is_motor))
                 result.flagged += int(is_motor and rec.flagged)
                 continue
             row = _row_to_store(rec, old, columns, file_name, batch_id, is_motor, result)
@@ -469,7 +405,7 @@ def _row_to_store(
     old_sources = expand_sources(old["sources"]) if old is not None else {}
     if old is None:
         values, sources = new_values, new_sources
-        checks, flagged = (_check_dicts(rec.checks), rec.flagged) if is_motor else ([], False)
+        checks, flagged = (check_dicts(rec.checks), rec.flagged) if is_motor else ([], False)
         row_key = rec.key
     else:
         values, sources = merge_fields(
@@ -477,7 +413,7 @@ def _row_to_store(
         )
         if is_motor:
             if values == new_values:
-                checks, flagged = _check_dicts(rec.checks), rec.flagged
+                checks, flagged = check_dicts(rec.checks), rec.flagged
             else:
                 checks, flagged = _recheck(values, sources)
         row_key = rec.key if rec.key is not None else old["row_key"]

@@ -1,0 +1,461 @@
+"""A chunk of datasheet rows read column by column into what storing them as new rows needs: no object per field.
+
+:func:`fast_records` takes a chunk's cells (:func:`motorsel.catalog.rows.prepared`) and the columns of plain
+numbers converted at once (:func:`motorsel.catalog.columnar.fast_columns`) and gives, per row, a
+:class:`FastRecord` or None.  None means "read this row the per-row way" (:func:`motorsel.catalog.rows.read_row`,
+which raises every error, with its message, in the row's order): a row is read here only when every step of the
+per-row way would pass without an error and without a rare branch (a short row, a cell out of range or not a
+number, a required field not given, a derived value out of range, a "0 means not given" cell, a doubtful
+gearhead ratio).  A profile this module does not follow exactly (a field given twice, a number column that is
+not converted a column at a time) reads every row the per-row way (:meth:`FastPlan.of` is None).
+
+A :class:`FastRecord` holds the row's values in the table's field order, its ``sources`` entries as JSON text
+(the fragments of :class:`motorsel.catalog.provenance.SourcesText`), its derived names, unmapped cells and, for a
+motor, its checks (:func:`motorsel.catalog.checks.check_values`, the function the per-row way runs).  Anything
+else a :class:`~motorsel.catalog.records.Record` has (``fields``, ``extra``) is read from its cells the per-row
+way when asked for (a stored row to merge with, a caller of ``parse_file``): the same record by construction.
+``tests/test_import_fast.py`` compares the two ways on every row of the bundled files and damaged copies.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+from motorsel.catalog.cells import CURRENCY, MAX_NUMBER_CHARS, MONEY, NUMBER, RowError, number_text, text_value
+from motorsel.catalog.checks import check_values, plain_checks_json
+from motorsel.catalog.derive import RATIO_DISAGREEMENT
+from motorsel.catalog.fields import GEARHEAD_FIELD_NAMES, KEY_LENGTH, MOTOR_FIELD_NAMES, RANGES, TEXT_LENGTH
+from motorsel.catalog.profiles import AUX_FIELDS, normalise_vendor
+from motorsel.catalog.provenance import SourcesText, encode_raw
+from motorsel.catalog.provenance import dumps as _dumps
+from motorsel.catalog.rows import derive_and_check, read_row
+from motorsel.catalog.textfile import identifier_problem
+
+if TYPE_CHECKING:
+    from motorsel.catalog.records import CheckResult, FieldValue, Record
+    from motorsel.catalog.rows import Columns
+
+_CONSTANT = "constant of the profile"
+#: the notes of the derived values (as motorsel.catalog.derive writes them)
+_NOTE_TORQUE = "k_t*V/R (torque constant, nominal voltage, R)"
+_NOTE_CURRENT = "V/R (nominal voltage, terminal resistance)"
+_NOTE_SPEED = "k_n*V (speed constant, nominal voltage)"
+_TORQUE_RANGE, _CURRENT_RANGE, _SPEED_RANGE = RANGES["stall_torque"], RANGES["stall_current"], RANGES["no_load_speed"]
+_VENDOR_MEMO = 4096
+
+
+class FastRecord:
+    """A motor or gearhead row read by :func:`fast_records` (see the module doc): a
+    :class:`~motorsel.catalog.records.Record` to every reader, its fields read from its cells when asked for."""
+
+    __slots__ = ("_checks", "_cols", "_full", "_row", "checks_json", "derived", "entries", "extra_json", "flagged",
+                 "key", "line", "names", "part_number", "table", "values", "vendor")  # fmt: skip
+
+    def __init__(self, cols: Columns, row: list[str], line: int, names: tuple[str, ...]) -> None:
+        self._cols, self._row, self.line, self.names = cols, row, line, names
+        self._full: Record | None = None
+        self.table = "motor" if cols.prof.table == "motor" else "gearhead"
+        self._checks: list[CheckResult] | None = []
+        self.checks_json: str | None = None  # the checks as stored, when written directly
+        self.flagged = False
+
+    def full(self) -> Record:
+        """The row read the per-row way (the same record)."""
+        if self._full is None:
+            cols = self._cols
+            rec, aux = read_row(cols, self.line, self._row, cols.no_values, False)
+            derive_and_check(rec, aux, {**cols.prof.field_table(), **AUX_FIELDS})
+            self._full = rec
+        return self._full
+
+    @property
+    def checks(self) -> list[CheckResult]:
+        return self._checks if self._checks is not None else self.full().checks
+
+    @property
+    def fields(self) -> dict[str, FieldValue]:
+        return self.full().fields
+
+    @property
+    def extra(self) -> dict[str, str]:
+        return self.full().extra
+
+    def value(self, name: str) -> float | str | None:
+        """The value of field ``name`` (None when absent or not given)."""
+        return self.full().value(name)
+
+
+class FastPlan:
+    """What :func:`fast_records` needs of one file's :class:`~motorsel.catalog.rows.Columns`, made once."""
+
+    def __init__(self, cols: Columns, file_name: str) -> None:
+        prof = cols.prof
+        self.names = MOTOR_FIELD_NAMES if prof.table == "motor" else GEARHEAD_FIELD_NAMES
+        self.slot = {name: k for k, name in enumerate(self.names)}
+        self.sources = SourcesText(file_name)
+        self.vendor_memo: dict[str, str | None] = {}
+        self.extra = [(encode_raw(col) + ":", i) for col, i in [*cols.extra, *cols.aux_columns]]
+        self.derived_json: dict[tuple[str, ...], str] = {}
+        self.vendor_index = cols.index_of(prof.vendor_column) if prof.vendor_column else -1
+
+    @staticmethod
+    def of(cols: Columns, file_name: str) -> FastPlan | None:
+        """The plan of ``cols``, or None when its profile is read the per-row way only (see the module doc)."""
+        prof = cols.prof
+        if cols.part_number is None or any(e[2] and e[13].dimension == "text" for e in cols.plan):
+            return None
+        given = ["vendor", "part_number", *(["name"] if cols.name_template else []), *(f for f, _ in prof.constants)]
+        given += [e[1] for e in cols.plan]
+        if any(e[12].transform == "money" and e[1] == "price" for e in cols.plan):
+            given.append("price_currency")
+        if len(given) != len(set(given)):  # a field given twice: the later one wins, cell by cell
+            return None
+        if any(e[3] and not cols.columnar[e[14]] for e in cols.plan):
+            return None
+        extra_keys = [col for col, _ in [*cols.extra, *cols.aux_columns]]
+        if len(extra_keys) != len(set(extra_keys)) or "" in extra_keys:
+            return None
+        return FastPlan(cols, file_name)
+
+    def fragments(self, name: str, unit: str, column: str, derived: bool, note: str) -> tuple[str, str, str]:
+        """(before the raw text, after it, the whole entry when raw is empty) of a field's ``sources`` entry."""
+        key = (name, unit, column, derived, note)
+        return self.sources.cache.get(key) or self.sources.fragments(*key)
+
+
+def _entries(frag: tuple[str, str, str], raws: Any, values: list[Any]) -> list[str | None]:
+    """The ``sources`` entry of each cell of a column (None where the value is not given)."""
+    before, after, empty = frag
+    enc = encode_raw
+    return [
+        None if v is None else (before + enc(raw) + after if raw else empty)
+        for raw, v in zip(raws, values, strict=True)
+    ]
+
+
+def fast_records(
+    plan: FastPlan, cols: Columns, lines: list[int], cells: list[list[str]], si: list[list[Any] | None], clean: bool
+) -> list[FastRecord | None]:
+    """Per row of a chunk: its :class:`FastRecord`, or None for a row to read the per-row way (module doc).
+
+    ``cells`` are the chunk's :func:`~motorsel.catalog.rows.prepared` rows, ``si`` its
+    :func:`~motorsel.catalog.columnar.fast_columns`, ``clean`` whether every cell passed
+    :func:`~motorsel.catalog.textfile.clean_rows`."""
+    n = len(cells)
+    if not clean or not n:
+        return [None] * n
+    prof, width = cols.prof, cols.n
+    bad = bytearray(n)  # 1: read the row the per-row way
+    pad = [""] * width
+    for r, row in enumerate(cells):
+        if len(row) != width:
+            bad[r] = 1
+    rows = [row if len(row) == width else pad for row in cells]  # a short or long row is read the per-row way
+    table = list(zip(*rows, strict=True))
+    names = plan.names
+    nothing: list[Any] = [None] * n
+    values: list[list[Any]] = [nothing] * len(names)
+    entries: list[list[str | None] | None] = [None] * len(names)  # per field: each row's sources entry
+    aux: dict[str, list[Any]] = {}
+
+    def give(name: str, vals: list[Any], raws: Any, unit: str, column: str, note: str = "") -> None:
+        k = plan.slot.get(name)
+        if k is not None:
+            values[k] = vals
+            entries[k] = _entries(plan.fragments(name, unit, column, False, note), raws, vals)
+
+    # vendor, part number, key, name, constants
+    if prof.vendor_column:
+        raws = table[plan.vendor_index]
+        give("vendor", _vendors(plan, raws, bad), raws, "", cols.vendor_col)
+    else:
+        give("vendor", [prof.vendor] * n, [""] * n, "", "", _CONSTANT)
+    pn_raws = [cols.fill(cols.part_number, row) for row in rows] if cols.part_number else []
+    give("part_number", _part_numbers(cols, pn_raws, bad), pn_raws, "", cols.pn_col)
+    keys: list[str | None] = nothing
+    if cols.key:
+        keys = [cols.fill(cols.key, row) for row in rows]
+        for r, key in enumerate(keys):
+            if (not key.isprintable() and identifier_problem(key)) or len(key) > KEY_LENGTH:  # type: ignore[union-attr]
+                bad[r] = 1
+    if cols.name_template:
+        texts = [cols.fill(cols.name_template, row) for row in rows]
+        limit = TEXT_LENGTH["name"]
+        for r, text in enumerate(texts):
+            if len(text) > limit:
+                bad[r] = 1
+        give("name", texts, texts, "", "")
+    for fname, value in prof.constants:
+        give(fname, [value] * n, [""] * n, "", "", _CONSTANT)
+    # mapped cells
+    for entry in cols.plan:
+        name, is_aux, unit_text, column = entry[1], entry[2], entry[10], entry[11]
+        raws = table[entry[0]]
+        if entry[3]:  # a plain number column, converted at once (a None: "not given", else the per-row way)
+            vals = si[entry[14]]
+            assert vals is not None
+            _unconverted(prof.not_given, entry[9], vals, raws, bad)
+        elif entry[13].dimension == "text":
+            vals = _texts(cols, entry, raws, bad)
+            unit_text = ""
+        else:
+            vals, currency = _numbers(cols, entry, raws, bad)
+            if currency is not None:
+                give("price_currency", currency, raws, "", column)
+        if is_aux:
+            aux[name] = vals
+        else:
+            give(name, vals, raws, unit_text, column)
+    for fname in cols.required:
+        k = plan.slot.get(fname)
+        column_values = values[k] if k is not None else nothing
+        for r, v in enumerate(column_values):
+            if v is None:
+                bad[r] = 1
+    extra = _extra(plan, table, n)
+    derived = _derive_motors(plan, values, entries, aux, bad, n) if prof.table == "motor" else None
+    if prof.table != "motor":
+        _doubtful_ratios(values[plan.slot["ratio"]], aux.get("nominal_ratio"), bad)
+    out: list[FastRecord | None] = [None] * n
+    no_derived = _dumps([])
+    given = [e for e in entries if e is not None]
+    for r, (row_values, row_entries) in enumerate(
+        zip(zip(*values, strict=True), zip(*given, strict=True), strict=True)
+    ):
+        if bad[r]:
+            continue
+        rec = FastRecord(cols, cells[r], lines[r], names)
+        rec.values = row_values
+        rec.vendor, rec.part_number = row_values[0], row_values[1]
+        rec.key = keys[r]
+        rec.entries = ",".join(filter(None, row_entries))
+        rec.extra_json = extra[r]
+        if derived is not None:
+            rec.derived, rec._checks, rec.checks_json, rec.flagged = derived[r]
+        else:
+            rec.derived = no_derived
+        out[r] = rec
+    return out
+
+
+def _vendors(plan: FastPlan, raws: Any, bad: bytearray) -> list[str | None]:
+    """The vendor of each cell (as the per-row way normalises and checks it; None: read the row that way)."""
+    memo = plan.vendor_memo
+    out: list[str | None] = []
+    limit = TEXT_LENGTH["vendor"]
+    for r, raw in enumerate(raws):
+        if raw not in memo:
+            vendor = normalise_vendor(raw) if raw.strip() else None
+            if vendor is not None and (identifier_problem(vendor) or len(vendor) > limit):
+                vendor = None
+            if len(memo) >= _VENDOR_MEMO:
+                memo.clear()
+            memo[raw] = vendor
+        v = memo[raw]
+        if v is None:
+            bad[r] = 1
+        out.append(v)
+    return out
+
+
+def _part_numbers(cols: Columns, pn_raws: list[str], bad: bytearray) -> list[str | None]:
+    """The part number of each row (from its filled template), as the per-row way reads and checks it."""
+    prof = cols.prof
+    regex, not_given, limit = cols.pn_regex, prof.not_given, TEXT_LENGTH["part_number"]
+    out: list[str | None] = []
+    for r, pn in enumerate(pn_raws):
+        if regex is not None:
+            m = regex.match(pn)
+            if m is None:
+                bad[r] = 1
+                out.append(None)
+                continue
+            pn = m.group(1) or ""
+        pn = pn.strip()
+        if not pn or pn in not_given or (not pn.isprintable() and identifier_problem(pn)) or len(pn) > limit:
+            bad[r] = 1
+        out.append(pn)
+    return out
+
+
+def _texts(cols: Columns, entry: tuple[Any, ...], raws: Any, bad: bytearray) -> list[str | None]:
+    """A text column's values, through the memo of :class:`~motorsel.catalog.rows.Columns` as the per-row way."""
+    name, cmap, slot = entry[1], entry[12], entry[14]
+    prof, memo, table = cols.prof, cols.memo, cols.prof.table
+    out: list[str | None] = []
+    for r, raw in enumerate(raws):
+        known = memo.get((slot, raw), memo)
+        if known is memo:
+            try:
+                known = text_value(raw, prof, cmap, name, "motor" if table == "motor" else "gearhead")
+            except RowError:
+                bad[r] = 1
+                out.append(None)
+                continue
+            if known is not None and name in TEXT_LENGTH and len(known) > TEXT_LENGTH[name]:
+                bad[r] = 1
+                out.append(None)
+                continue
+            cols.remember(slot, raw, known)
+        out.append(known)  # type: ignore[arg-type]
+    return out
+
+
+def _numbers(
+    cols: Columns, entry: tuple[Any, ...], raws: Any, bad: bytearray
+) -> tuple[list[float | None], list[str | None] | None]:
+    """A number column read cell by cell (split, transformed, decimal comma): its SI values and, for a price
+    read as money, the currency of each cell (None: no currency column)."""
+    name, scale, offset, zero_ng, cmap, slot = entry[1], entry[4], entry[5], entry[9], entry[12], entry[14]
+    prof, memo = cols.prof, cols.memo
+    rng = RANGES.get(name)
+    money = cmap.transform == "money" and name == "price"
+    out: list[float | None] = []
+    currency: list[str | None] = []
+    for r, raw in enumerate(raws):
+        text = memo.get((slot, raw), memo)
+        if text is memo:
+            try:
+                text = number_text(raw, prof, cmap)
+            except RowError:
+                bad[r] = 1
+                out.append(None)
+                currency.append(None)
+                continue
+            cols.remember(slot, raw, text)
+        if text is None:
+            out.append(None)
+            currency.append(None)
+            continue
+        number = float(text)  # type: ignore[arg-type]
+        if zero_ng and number == 0.0:  # not given (the per-row way notes it on a value that is not stored)
+            out.append(None)
+            currency.append(None)
+            continue
+        x = number * scale + offset
+        if not math.isfinite(x) or (rng is not None and not rng.contains(x)):
+            bad[r] = 1
+            x = None  # type: ignore[assignment]
+        out.append(x)
+        symbol = None
+        if money and x is not None:
+            m = MONEY.match(raw.strip())
+            symbol = (m.group(1) or m.group(3)) if m else None
+        currency.append(CURRENCY.get(symbol, symbol) if symbol else None)
+    return out, (currency if money else None)
+
+
+def _unconverted(not_given: frozenset[str], zero_ng: bool, vals: list[Any], raws: Any, bad: bytearray) -> None:
+    """Mark the rows whose cell of a plain number column was not converted: a "not given" text is None, so is
+    0 where it means "not given"; anything else (out of range, too long) is an error of the per-row way."""
+    for r, v in enumerate(vals):
+        if v is None:
+            text = raws[r].strip()
+            if text in not_given:
+                continue
+            if zero_ng and len(text) <= MAX_NUMBER_CHARS and NUMBER.match(text) and float(text) == 0.0:
+                continue
+            bad[r] = 1
+
+
+def _extra(plan: FastPlan, table: list[tuple[str, ...]], n: int) -> list[str]:
+    """Each row's unmapped cells (and the auxiliary columns' text) as JSON, as ``SourcesText.extra`` writes them."""
+    enc = encode_raw
+    parts = []
+    for key, i in plan.extra:
+        cells = table[i]
+        if all(map(str.strip, cells)):  # no blank cell (the common case)
+            parts.append([key + e for e in map(enc, cells)])
+        else:
+            parts.append([key + enc(c) if c.strip() else None for c in cells])
+    if not parts:
+        return ["{}"] * n
+    return ["{" + ",".join(filter(None, row)) + "}" for row in zip(*parts, strict=True)]
+
+
+def _derive_motors(
+    plan: FastPlan,
+    values: list[list[Any]],
+    entries: list[list[str | None] | None],
+    aux: dict[str, list[Any]],
+    bad: bytearray,
+    n: int,
+) -> list[tuple[str, list[CheckResult] | None, str | None, bool]]:
+    """Derive what each motor row implies (as :func:`motorsel.catalog.derive.derive`), put the derived values in
+    ``values`` and ``entries``, and check the row: per row (derived names as JSON, checks, flagged)."""
+    slot = plan.slot
+    nothing = [None] * n
+
+    def column(name: str) -> list[Any]:  # a copy: the chunk's converted columns stay as they were read
+        k = slot[name]
+        values[k] = list(values[k])
+        return values[k]
+
+    torque, current, speed = column("stall_torque"), column("stall_current"), column("no_load_speed")
+    voltage, resistance = values[slot["nominal_voltage"]], values[slot["terminal_resistance"]]
+    k_t = values[slot["torque_constant"]]
+    inertia, t_m = values[slot["rotor_inertia"]], values[slot["mechanical_time_constant"]]
+    k_n = aux.get("speed_constant", nothing)
+    frag = {
+        n_: plan.fragments(n_, "", "", True, note)[2]
+        for n_, note in (
+            ("stall_torque", _NOTE_TORQUE),
+            ("stall_current", _NOTE_CURRENT),
+            ("no_load_speed", _NOTE_SPEED),
+        )
+    }
+    derived_entries: dict[str, list[str | None]] = {}
+    for name in frag:
+        given = entries[slot[name]]
+        derived_entries[name] = entries[slot[name]] = [None] * n if given is None else given
+    out: list[Any] = [None] * n
+    cache = plan.derived_json
+    for r in range(n):
+        if bad[r]:
+            continue
+        v, res, kt = voltage[r], resistance[r], k_t[r]
+        done = []
+        torque_derived = speed_derived = False
+        if torque[r] is None and v is not None and res is not None and kt is not None:
+            torque[r] = x = kt * v / res
+            torque_derived = True
+            done.append("stall_torque")
+            if not _TORQUE_RANGE.contains(x):
+                bad[r] = 1
+        if current[r] is None and v is not None and res is not None:
+            current[r] = x = v / res
+            done.append("stall_current")
+            if not _CURRENT_RANGE.contains(x):
+                bad[r] = 1
+        kn = k_n[r]
+        if speed[r] is None and kn is not None and v is not None:
+            speed[r] = x = kn * v
+            speed_derived = True
+            done.append("no_load_speed")
+            if not _SPEED_RANGE.contains(x):
+                bad[r] = 1
+        for name in done:
+            derived_entries[name][r] = frag[name]
+        key = tuple(done)
+        text = cache.get(key)
+        if text is None:
+            text = cache[key] = _dumps(sorted(done))
+        plain = None if done else plain_checks_json(inertia[r], speed[r], torque[r], t_m[r], v, res, kt)
+        if plain is not None:
+            out[r] = (text, None, plain[0], plain[1])
+        else:
+            checks = check_values(inertia[r], speed[r], speed_derived, torque[r], torque_derived, t_m[r], v, res, kt)
+            out[r] = (text, checks, None, any(c.passed is False for c in checks))
+    return out
+
+
+def _doubtful_ratios(ratios: list[Any], nominal: list[Any] | None, bad: bytearray) -> None:
+    """Rows whose rounded printed ratio disagrees with the exact one (the per-row way writes a note on them)."""
+    if nominal is None:
+        return
+    for r, (exact, rounded) in enumerate(zip(ratios, nominal, strict=True)):
+        if exact is not None and rounded is not None and rounded > 0.0:
+            q = exact / rounded
+            if q == 0.0 or max(q, 1.0 / q) - 1.0 > RATIO_DISAGREEMENT:
+                bad[r] = 1

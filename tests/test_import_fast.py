@@ -1,0 +1,131 @@
+"""The column-by-column reading of a chunk (motorsel.catalog.fastrows) gives exactly what the per-row reading gives:
+the same rows to store (values, sources, derived, extra, checks, flagged, byte for byte), the same rejected rows with
+the same reasons, on every bundled file and on damaged copies of them (bad cells, short and long rows, duplicates,
+zeros, "not given" texts, control characters)."""
+
+from __future__ import annotations
+
+import csv
+import math
+import random
+
+import pytest
+
+from motorsel.catalog import fastrows
+from motorsel.catalog.checks import check_values, plain_checks_json
+from motorsel.catalog.fastrows import FastRecord
+from motorsel.catalog.locate import bundled_files
+from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS
+from motorsel.catalog.parse import open_datasheet
+from motorsel.catalog.provenance import SourcesText
+from motorsel.catalog.records import MemorySeen
+from motorsel.catalog.store_rows import checks_json, new_row, slow_row
+
+TABLE_FILES = [p for p, _ in bundled_files() if "compatibility" not in p.name]
+CELLS = ["abc", "-1", "1e400", "0", "0.0", "On request", "", " ", "nan", "inf", "1,5", "1e-30", "99999999999", "1" * 70,
+         "\x01x", "12_3", "+5", ".5", "5.", "1e3", "€12.50", "12 : 1", "3/0", "DC", "bldc", "x\ty", "  7  ", "-0",
+         "NaN", "1/2", "€1,234.56", "\u00a05", "1e-9", "0.0001"]  # fmt: skip
+
+
+def _read(path, on_error="skip"):
+    """(stored tuple or error per row in file order, rejected rows, number of rows read column by column)."""
+    sheet = open_datasheet(path, on_error=on_error)
+    columns = MOTOR_VALUE_COLUMNS if sheet.table == "motor" else GEARHEAD_VALUE_COLUMNS
+    sources = SourcesText(path.name)
+    seen = MemorySeen()
+    rows, fast = [], 0
+    try:
+        for chunk in sheet.chunks(50):
+            for rec in sheet.drop_duplicates(chunk, seen):
+                row = new_row(rec, columns, sources, 7, sheet.table == "motor")
+                if type(rec) is FastRecord:
+                    fast += 1
+                    full = rec.full()  # the record the per-row way reads from the same cells
+                    assert row == slow_row(full, columns, sources, 7, sheet.table == "motor")
+                    assert (rec.vendor, rec.part_number, rec.key, rec.flagged) == (
+                        full.vendor, full.part_number, full.key, full.flagged)  # fmt: skip
+                rows.append((rec.line, row))
+    except Exception as exc:  # the same error either way is what is compared
+        rows.append(("error", type(exc).__name__, str(exc)))
+    return rows, [(r.line, r.column, r.value, r.reason) for r in sheet.rejected], fast
+
+
+def _same_both_ways(path, monkeypatch, on_error="skip"):
+    fast_rows, fast_rejected, n_fast = _read(path, on_error)
+    with monkeypatch.context() as m:
+        m.setattr(fastrows.FastPlan, "of", staticmethod(lambda cols, name: None))
+        slow_rows, slow_rejected, n_none = _read(path, on_error)
+    assert n_none == 0
+    assert fast_rows == slow_rows
+    assert fast_rejected == slow_rejected
+    return n_fast, len(fast_rows)
+
+
+@pytest.mark.parametrize("path", TABLE_FILES, ids=lambda p: p.name)
+def test_bundled_files_read_column_by_column_as_row_by_row(path, monkeypatch):
+    n_fast, n_rows = _same_both_ways(path, monkeypatch)
+    if "mgdb_faulhaber_motors" not in path.name:  # (every row of that one is refused: no rotor inertia)
+        assert n_fast >= 0.9 * n_rows  # the common case takes the column path
+
+
+def _damaged(path, tmp_path, seed: int, clean_chunks: bool) -> object:
+    rng = random.Random(seed)
+    with path.open(encoding="utf-8", newline="") as fh:
+        header, *body = list(csv.reader(fh))
+    body = body[:400]
+    cells = [c for c in CELLS if not (clean_chunks and c.startswith("\x01"))]
+    for _ in range(max(3, len(body) // 10)):
+        r, c = rng.randrange(len(body)), rng.randrange(len(header))
+        if c < len(body[r]):
+            body[r][c] = rng.choice(cells)
+    for _ in range(3):
+        r = rng.randrange(len(body))
+        body[r] = body[r][:-1] if rng.random() < 0.5 else [*body[r], "x"]
+        body.insert(rng.randrange(len(body)), list(body[rng.randrange(len(body))]))  # a duplicate
+    out = tmp_path / path.name
+    with out.open("w", encoding="utf-8", newline="") as fh:
+        csv.writer(fh, lineterminator="\n").writerows([header, *body])
+    return out
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+@pytest.mark.parametrize("path", TABLE_FILES, ids=lambda p: p.name)
+def test_damaged_files_read_column_by_column_as_row_by_row(path, seed, tmp_path, monkeypatch):
+    """Bad cells, short and long rows and duplicates: the same rows stored and the same rejected rows; with
+    ``on_error="abort"`` the same first error."""
+    damaged = _damaged(path, tmp_path, seed, clean_chunks=seed != 3)
+    _same_both_ways(damaged, monkeypatch)
+    _same_both_ways(damaged, monkeypatch, on_error="abort")
+
+
+def test_plain_checks_json_is_the_checks_as_stored():
+    rng = random.Random(5)
+    special = [0.0, -1.0, 1e-300, 1e300, math.inf, 5e-324]
+    n_plain = 0
+    for _ in range(3000):
+        args = [rng.choice(special) if rng.random() < 0.05 else 10 ** rng.uniform(-6, 4) for _ in range(7)]
+        if rng.random() < 0.05:
+            args[rng.randrange(7)] = None
+        inertia, speed, torque, t_m, voltage, resistance, k_t = args
+        checks = check_values(inertia, speed, False, torque, False, t_m, voltage, resistance, k_t)
+        plain = plain_checks_json(inertia, speed, torque, t_m, voltage, resistance, k_t)
+        if plain is not None:
+            n_plain += 1
+            assert plain == (checks_json(checks), any(c.passed is False for c in checks))
+        else:  # written field by field instead: some check was not made with finite numbers
+            assert any(c.passed is None for c in checks)
+    assert n_plain > 2000
+
+
+def test_a_profile_giving_a_field_twice_is_read_row_by_row(tmp_path):
+    profile = tmp_path / "twice.toml"
+    profile.write_text(
+        'format = 1\nname = "twice"\ntable = "gearhead"\nvendor = "acme"\npart_number = "{pn}"\n'
+        'required = ["ratio"]\n[columns."r1"]\nfield = "ratio"\n[columns."r2"]\nfield = "ratio"\n',
+        encoding="utf-8",
+    )
+    data = tmp_path / "g.csv"
+    data.write_text("pn,r1,r2\nA,3,5\nB,4,\n", encoding="utf-8")
+    sheet = open_datasheet(data, profile)
+    records = [rec for chunk in sheet.chunks() for rec in chunk]
+    assert sheet._fast is None and not any(type(r) is FastRecord for r in records)
