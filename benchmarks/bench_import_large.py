@@ -18,33 +18,37 @@ Scenarios:
    against the same import into an empty database (the old code read every stored maxon row).
 
 Measured on the 2-core development machine shared with other jobs (so +-50 %), maxon rows, 77 MB, 200,000 rows,
-the import pinned to one core (``taskset``).  The last two columns were measured back to back on the same
-machine, the old and the new code one after the other under the same load (load average 2.5-2.9: another
-job shared the cores, which is why the wall times exceed the CPU times; the same old code took 27.8 s wall,
-27.0 s CPU on the quiet machine just before; "(2x)": against the same file into an empty database):
+the import pinned to one core (``taskset``).  Each of the last two columns was measured back to back with the code
+before it, under the same load (the "columnar numbers" column: load average 2.5-2.9, the same old code took 27.8 s
+wall, 27.0 s CPU on the quiet machine just before; "columnar rows": load average 2.1-2.2, old and new code run
+old, new, new, old; "(2x)": against the same file into an empty database):
 
-=========================  ============  ================  ==================  ==================
-                           parse_file    streamed, chunks  compact sources     columnar numbers
-=========================  ============  ================  ==================  ==================
-large import, wall         81 s          61-72 s           27.8-40 s           29.5-34 s
-large import, CPU                        56-65 s           27-29 s             24 s
-large import, peak RSS     5,465 MB      100 MB            123-140 MB          104 MB
-database size                            1,247 MB          839 MB              839 MB (same rows)
-re-import, unchanged file  27.4 s        1.2-3.5 s         1.2-2.1 s           1.7 s
-641-row file into full db  27.9 s (25x)  1.2-3.5 s (1-3x)  1.1-1.5 s (1.5-2x)  1.1-1.7 s (1.2-2x)
-=========================  ============  ================  ==================  ==================
+=========================  ============  ================  ==================  ==================  ==================
+                           parse_file    streamed, chunks  compact sources     columnar numbers    columnar rows
+=========================  ============  ================  ==================  ==================  ==================
+large import, wall         81 s          61-72 s           27.8-40 s           29.5-34 s           16.8-17.0 s
+large import, CPU                        56-65 s           27-29 s             24 s (23-26 s)      15.9-16.2 s
+large import, peak RSS     5,465 MB      100 MB            123-140 MB          104 MB              105 MB
+database size                            1,247 MB          839 MB              839 MB (same rows)  839 MB (same rows)
+re-import, unchanged file  27.4 s        1.2-3.5 s         1.2-2.1 s           1.7 s (1.2 s)       1.3-1.4 s
+641-row file into full db  27.9 s (25x)  1.2-3.5 s (1-3x)  1.1-1.5 s (1.5-2x)  1.1-1.7 s (1.2-2x)  1.2-1.3 s (2-2.3x)
+=========================  ============  ================  ==================  ==================  ==================
 
-The < 10 s target is still not met (18 % less CPU than the old code under the same load, not the 3x needed). The
-last step: the plain number columns of each 500-row chunk are converted at once (``motorsel.catalog.columnar``:
-``float`` over the column, the range by its minimum and maximum), the chunk's cells are checked for control
-characters in one pass, a second row of a vendor + part number is found by the stored row the earlier line wrote
-(no temporary table for new rows), and the checks and unmapped-cells JSON are written directly. Per row (20,000
-rows, rough: the machine was partly loaded): CSV reading ~4.5 us, the number columns ~5 us, control characters ~2.5
-us, ``read_row`` ~13-18 us (most of it creating one ``FieldValue`` per field: ~24 Python objects a row),
-derivations and checks ~7.5 us, serialising the row ~20-30 us, the SQLite inserts (4.2 KB a row) ~15-20 us, the
-stored-row lookups ~3 us. What is left is Python work per field object; the next steps would be records without a
-per-field object (columns of a chunk end to end: parse, derive, check, serialise) and per-file (not per-row) column
-and unit text in ``sources`` (a schema change: half the bytes written).
+The < 10 s target is still not met: the last step takes 33-39 % less CPU than the code before it (23.3-26.2 s
+CPU in the same runs), not the 3x needed.  It reads a chunk's rows column by column into the rows to store
+(``motorsel.catalog.fastrows``): no ``FieldValue`` object per field; the values, the ``sources`` entries (one
+cached JSON fragment per field and column, the raw text encoded per cell), the unmapped cells' JSON and the
+checks' JSON (written directly in the common case, ``checks.plain_checks_json``) are made a column at a time; a
+row with anything unusual (a bad cell, a short row, a derived value out of range, ...) or a profile that gives a
+field twice is read the per-row way as before, which raises every error.  Per row now (200,000 rows, in-process
+profile, rough): reading the CSV ~8 us, the number columns ~8 us, the column path ~45 us (checks ~13, unmapped
+cells ~11, sources entries ~9), serialising the insert tuple ~12 us (the checks' float ``repr`` and messages), the
+SQLite inserts and the commit's WAL checkpoint ~30 us (plus 3-4 s of system time writing 839 MB twice: WAL and
+checkpoint), the stored-row lookups ~7 us.  What is left is mostly the bytes: a stored maxon row is ~4.2 KB
+(``sources`` 2.0 KB, ``extra`` 0.76 KB, ``checks`` 0.57 KB), which SQLite's 4 KB pages hold as one page and an
+overflow page each.  Per-file column and unit text in ``sources`` (a schema change, not made yet) would cut
+``sources`` to ~0.35 KB, but a row only gets to two per page below ~2 KB, so the unmapped cells' column names
+would need the same treatment; and the checks' JSON is a third of the remaining Python time.
 
 Prints figures, asserts nothing, is never run by the tests.  Run:
 ``python benchmarks/bench_import_large.py [--rows 200000] [--keep DIR]``.
