@@ -41,7 +41,8 @@ cached JSON fragment per field and column, the raw text encoded per cell), the u
 checks' JSON (written directly in the common case, ``checks.plain_checks_json``) are made a column at a time; a
 row with anything unusual (a bad cell, a short row, a derived value out of range, ...) or a profile that gives a
 field twice is read the per-row way as before, which raises every error.  Per row (200,000 rows, a pyinstrument
-profile, which inflates every figure by ~1.5x, taken before the checks' JSON was written directly): reading the CSV ~8 us, the number columns ~8 us, the column path ~45 us (checks ~13, unmapped
+profile, which inflates every figure by ~1.5x, taken before the checks' JSON was written directly): reading the
+CSV ~8 us, the number columns ~8 us, the column path ~45 us (checks ~13, unmapped
 cells ~11, sources entries ~9), serialising the insert tuple ~12 us (the checks' float ``repr`` and messages), the
 SQLite inserts and the commit's WAL checkpoint ~30 us (plus 3-4 s of system time writing 839 MB twice: WAL and
 checkpoint), the stored-row lookups ~7 us.  What is left is mostly the bytes: a stored maxon row is ~4.2 KB
