@@ -40,7 +40,8 @@ FLOAT_FIELDS = [
     if f
     not in ("motor_index", "pair_index", "coupling", "feasible", "reasons", "unchecked", "order", "axis", "ratings")
 ]
-LIMITS = ("voltage_limit", "current_limit", "speed_limit", "torque_limit", "dissipation_limit", "winding_rise_limit")
+LIMITS = ("voltage_limit", "current_limit", "speed_limit", "torque_limit", "dissipation_limit", "winding_rise_limit",
+          "gearhead_continuous_limit")
 CATALOG_DATA = ("mass", "price")
 
 PAIRS = (
