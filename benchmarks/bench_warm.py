@@ -11,13 +11,23 @@ nothing, is never run by the tests.
 
     python benchmarks/bench_warm.py [--repeat 3] [--examples pick_and_place ...]
 
-Measured on the 2-core development machine (shared, +-30 %), 2026-12-20, s per evaluate:
+Measured on the 2-core development machine (shared, +-30 %), 2026-12-20, ``taskset -c 0``, best of 2, s per
+evaluate (CPU); "passes": the candidates each engine pass solves (all = every candidate):
 
-====================  ==============  ==============  ==============  ==============
-example               voltage cold    voltage warm    servo cold      servo warm
-====================  ==============  ==============  ==============  ==============
-pick_and_place        0.18            0.29 (1.6x)     4.9             8.4 (1.7x)
-====================  ==============  ==============  ==============  ==============
+====================  =======  ======  ======  =====  ==================================
+example               drive    cold    warm    ratio  passes
+====================  =======  ======  ======  =====  ==================================
+pick_and_place        voltage  0.16    0.25    1.6x   all (light), 9203, 9119, 6478, all
+pick_and_place        servo    4.56    8.65    1.9x   all (light), 10780, 9997, 3022, all
+ball_screw_axis       voltage  0.51    1.32    2.6x   all (light), 1246, 1244, 1169, all
+ball_screw_axis       servo    3.54    7.26    2.0x   all (light), 4523, 4221, 74, all
+robot_arm             voltage  1.96    4.10    2.1x   all (light), 17603, 17574, 14228, all
+robot_arm             servo    9.64    14.85   1.5x   all (light), 21179, 21007, 6309, all
+====================  =======  ======  ======  =====  ==================================
+
+The light first pass of every candidate (no shortest move) and the final full pass cost most; the candidates
+that start at their hottest and stay there (most that fail on heat) are solved twice.  Next step: keep the
+first pass's results where the factor never moved and re-solve only the rest in the final pass.
 """
 
 from __future__ import annotations
