@@ -253,3 +253,19 @@ def test_servo_current_limit_clips_the_path_and_bounds_the_intermittent_range(se
     assert float(np.max(np.abs(xy[:, 0]))) == pytest.approx(c_lim * 1e3, rel=1e-12)
     # the range reaches the current limit on both sides at rest, and no speed above the motor's max
     assert float(np.max(xy[:, 1])) <= servo.motor["values"]["max_speed"] * RPM * (1 + 1e-12)
+
+
+def test_ranges_stop_at_a_gearheads_max_input_speed(bundled_catalog) -> None:  # noqa: F811
+    """maxon 283833 (max 20,000 rpm) behind a GP 16 A (143971: 8,000 rpm max input, the catalogue's): the ranges
+    end at the engine's speed limit, the gearhead's."""
+    from motorsel.explain import Coupling
+
+    f = Path(__file__).resolve().parents[1] / "data" / "examples" / "pick_and_place.toml"
+    ex = explain(_move(f.read_text(encoding="utf-8"), str(f)), "maxon", "283833", bundled_catalog,
+                 coupling=Coupling("gearhead", gearhead_vendor="maxon", gearhead_part_number="143971"))  # fmt: skip
+    st = ex.curves["speed_torque"]
+    limit = ex.candidate["speed_limit"]
+    assert limit == pytest.approx(8000.0 * 2.0 * math.pi / 60.0, rel=1e-9)
+    assert limit < st["max_speed"]
+    for key in ("continuous_range_speed", "intermittent_range_speed"):
+        assert max(st[key]) == pytest.approx(limit, rel=1e-12), key

@@ -17,7 +17,8 @@ What a vendor's sizing tool draws, from the engine's numbers (nothing here is re
   rated speed at this supply (the catalogue gives no rated speed);
 * **the intermittent range**: ``|torque| <= k_t I_max`` (the drive's ``current_max``; the catalogue gives no
   motor peak current, so without ``current_max`` only the voltage bounds it), the supply voltage line forward
-  and reverse, the max speed; both ranges end at the no-load speed at the supply;
+  and reverse, the max speed (the engine's speed limit: the lower of the motor's and a gearhead's max input
+  speed); both ranges end at the no-load speed at the supply;
 * **the RMS point**: ``(rms_torque, mean speed)``, the mean of ``|w|`` over the same cycle as the RMS (moves
   and dwells): the motor's travel per move over ``T_s + dwell``.  The mean, not the RMS speed: what a
   continuous rating has to cover beside the copper loss (friction, iron losses) follows the speed about
@@ -99,6 +100,9 @@ def ranges(st: dict[str, Any], *, k_t: float, k_e: float, r_25: float, rho: floa
     w, q = voltage_line(u, k_t, k_e, r_tot)
     stall, damping = k_t * u / r_tot, k_t * k_e / r_tot
     ms = float(st["max_speed"]) if st["max_speed"] is not None else math.nan
+    sl = cand.get("speed_limit")  # the engine's: the lower of the motor's and a gearhead's max input speed
+    if sl is not None and math.isfinite(float(sl)) and float(sl) > 0.0:
+        ms = min(ms, float(sl)) if math.isfinite(ms) and ms > 0.0 else float(sl)
     top = min(ms, u / k_e) if math.isfinite(ms) and ms > 0.0 else u / k_e
     c_lim = st["current_limit_torque"]
     i_lim = math.inf if c_lim is None else float(c_lim)
