@@ -3,7 +3,7 @@
 
 In a segment of :mod:`._phase` the torque stage ``j`` delivers is ``N_j (p_j + q_j w)``, affine in the motor
 speed (``Phase.p``, ``Phase.q``), so ``int T_j^2 dt = N_j^2 (p_j^2 t + 2 p_j q_j int w dt + q_j^2 int w^2 dt)``
-with the segment's closed-form moments (:func:`._phase.seg_txw2`).  Pure numpy; SI.
+with the segment's closed-form moments (:func:`._moments.seg_txw2`).  Pure numpy; SI.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from motorsel.core.moves import _phase as ph
+from motorsel.core.moves._moments import seg_txw2
 from motorsel.core.numerics import FloatArray
 
 
@@ -20,7 +21,7 @@ def stage_square_to(phase: ph.Phase, w: FloatArray, nn: FloatArray, lgap: FloatA
     out = np.zeros(nn.shape)
     for i in range(phase.alpha.shape[0]):
         wa, wb, lo = ph._span(phase, i, w, lgap)
-        t, x, w2, _, _, _ = ph.seg_txw2(phase.s, phase.alpha[i], phase.beta[i], wa, wb, lo)
+        t, x, w2, _, _, _ = seg_txw2(phase.s, phase.alpha[i], phase.beta[i], wa, wb, lo)
         p, q = phase.p[i], phase.q[i]
         with np.errstate(invalid="ignore", over="ignore"):
             out += p * p * t + 2.0 * p * q * x + q * q * w2
