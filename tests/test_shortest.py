@@ -64,6 +64,39 @@ def test_time_objective_ratio_beats_a_brute_force_scan(current_max: float | None
     assert np.all(res.min_move_time[ok] >= best[ok] * (1.0 - 1e-4))
 
 
+@pytest.mark.parametrize("case", ["servo", "ball screw"])
+def test_time_objective_ratio_on_the_loaded_engine_beats_a_scan(case: str) -> None:
+    """The loaded engine (a servo drive; a real axis) under ``objective = "time"``: the free gear's ratio is as
+    fast as the best of a 61-ratio scan (each a fixed ratio) to 1e-3, and faster than the least-voltage ratio
+    where that one is not the fastest (a servo drive at its current limit: up to ~25 % here)."""
+    from motorsel.core.engine import AxisSpec
+
+    cat = make_catalog(MAXON_ROWS)
+    if case == "servo":
+        move = MoveSpec(load_inertia=1.2e-4, distance=math.pi / 2, move_time=0.2, kinds=("gear",), ratio_min=1.0,
+                        ratio_max=100.0, voltage_max=48.0, current_max=6.0, objective="time",
+                        drive_mode="servo")  # fmt: skip
+    else:
+        ax = AxisSpec(mechanism="ball_screw", r_eff=0.01 / (2 * math.pi), mass=2.2, mechanism_efficiency=0.9,
+                      mechanism_back_efficiency=0.9, force=15.0, friction=1.08)  # fmt: skip
+        move = MoveSpec(0.0, 0.2, 0.4, kinds=("gear",), ratio_min=0.2, ratio_max=20.0, voltage_max=48.0, axis=ax,
+                        objective="time")  # fmt: skip
+    res = evaluate(move, cat)
+    rated = evaluate(dataclasses.replace(move, objective="rated"), cat)
+    scan = np.geomspace(move.ratio_min, move.ratio_max, 61)
+    best = np.full(len(res), np.inf)
+    for g in scan:
+        r = evaluate(dataclasses.replace(move, ratio_min=float(g), ratio_max=float(g), objective="rated"), cat)
+        best = np.minimum(best, np.where(r.feasible, r.min_move_time, np.inf))
+    ok = np.isfinite(best)
+    assert ok.sum() >= 3
+    assert np.all(res.feasible[ok])
+    assert np.all(res.min_move_time[ok] <= best[ok] * (1.0 + 1e-3))
+    assert np.all(res.min_move_time[ok] <= np.where(rated.feasible, rated.min_move_time, np.inf)[ok] * (1 + 1e-9))
+    if case == "servo":
+        assert np.min(res.min_move_time[ok] / rated.min_move_time[ok]) < 0.85
+
+
 def test_longest_distance_inverts_the_shortest_time() -> None:
     """other_moves: the longest distance in each candidate's shortest time over a distance is that distance,
     and the shortest time over the longest distance in a time is that time."""

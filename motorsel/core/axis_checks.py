@@ -387,9 +387,9 @@ _ALL_LIMITS = (VOLTAGE | CURRENT | SPEED | GEARHEAD_TORQUE | GEARHEAD_CONTINUOUS
                | CURRENT_LIMITED)
 
 
-def shortest(s: Setup, sub: Sub, ratio: FloatArray) -> FloatArray:
+def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10) -> FloatArray:
     """The shortest move within every limit (the candidates are feasible at ``T_s``): :func:`_illinois` in
-    ``ln T`` on the headroom of the tightest limit, to a width of 1e-10 in ``ln T``."""
+    ``ln T`` on the headroom of the tightest limit, to a ``width`` in ``ln T`` (the passing end)."""
     ts = s.move.move_time
     n = ratio.shape[0]
     idx = sub.idx
@@ -413,4 +413,4 @@ def shortest(s: Setup, sub: Sub, ratio: FloatArray) -> FloatArray:
         act = act[ok]
         if act.size == 0:
             break
-    return np.exp(_illinois(check, lo, hi, f_lo, f_hi, 1e-10))
+    return np.exp(_illinois(check, lo, hi, f_lo, f_hi, width))

@@ -38,6 +38,7 @@ import numpy as np
 
 from motorsel.core import axis_profile, optimum, theory
 from motorsel.core.axis_checks import Setup, checks, directions, free_ratio, shortest
+from motorsel.core.axis_fastest import fastest_ratio
 from motorsel.core.axis_rho import auto_rho
 from motorsel.core.candidates import GEAR, Built, build
 from motorsel.core.catalog_arrays import CatalogArrays
@@ -112,6 +113,8 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
                                               move.distance, move.move_time, move.ratio_min, move.ratio_max)
     elif free.size:
         ratio[free] = free_ratio(s, free, move.objective)
+        if move.objective == "time":  # the ratio of the shortest move within every limit
+            ratio[free] = fastest_ratio(s, free, ratio[free])
     c = checks(s, s.take(ok), ratio[ok], move.move_time)
     no_rho = np.zeros(n, dtype=bool)
     if move.series_resistance == "auto":  # the smallest resistor that makes each candidate feasible
