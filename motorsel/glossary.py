@@ -22,7 +22,8 @@ KEY_TEXT: dict[str, str] = {
     "fit": "psi(eta) / psi(eta_opt) >= 1: how far the coupling's ratio is from the optimum",
     "T_m": "motor time constant I_m N_m_inf / Q_mo, rotor + gearhead inertia, without series resistance (Eq. 28)",
     "tau_s": "normalised move time T_s / T_m (Eq. 30)",
-    "P_m": "rated power of the motor Q_mo N_m_inf / 4 at nominal voltage (Eq. 29)",
+    "P_m": "rated power of the motor Q_mo N_m_inf / 4 at nominal voltage (Eq. 29), the datasheet's at 25 degC "
+    "(T_m, tau_s and the psi's are at the winding resistance the move was solved at)",
     "P_l": "load power 8 N_ls^2 I_l / T_s^3 (Eq. 31), the same for every candidate",
     "psi_m": "P_m / P_l needed: the move needs k^2 P_m = psi_m P_l (Eqs. 32, 36)",
     "psi_io": "stall input power / P_l (Eq. 39)",

@@ -78,4 +78,9 @@ def test_rated_objective_ranks_by_the_datasheets_size() -> None:
     m, mi = cat.motors, res.motor_index[res.order]
     p_m_25 = 0.25 * m.stall_torque[mi] * m.no_load_speed[mi]
     assert np.all(np.diff(p_m_25) >= 0.0)
-    assert np.all(res.P_m[res.order] <= p_m_25 * (1 + 1e-12))
+    # P_m is reported as the datasheet's; T_m = J N_0 / Q_mo is the warm motor's (its stall torque k_t V_n / R)
+    np.testing.assert_allclose(res.P_m[res.order], p_m_25, rtol=1e-15)
+    t_m_25 = m.rotor_inertia[mi] * m.no_load_speed[mi] / m.stall_torque[mi]
+    f = res.ratings.winding_resistance[res.order] / m.terminal_resistance[mi]
+    np.testing.assert_allclose(res.T_m[res.order], t_m_25 * f, rtol=1e-12)
+    assert np.all(f > 1.0)

@@ -216,7 +216,7 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
         fit=_fit(built, valid, kf * kf * p_m, eta, tau / onep, eta_un),
         T_m=t_m * zero,
         tau_s=tau * zero,
-        P_m=p_m * zero,
+        P_m=built.rated_power * zero,  # the datasheet's (25 degC); T_m, tau_s, psi: the winding the move saw
         P_l=np.full(n, p_l),
         psi_m=psi_m * zero,
         psi_io=4.0 * psi_m * zero,

@@ -391,6 +391,7 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
     out["min_move_time"] = min_time
 
     out["gearhead_rms_torque"] = np.where(params.gearhead, out["gearhead_rms_torque"], 0.0)  # a gearhead's only
+    out["P_m"] = np.where(valid, built.rated_power, 0.0)  # the datasheet's (25 degC); T_m, tau_s, psi: warm
     reasons = out.pop("reasons") | extra
     reasons |= np.where(valid, np.uint32(0), np.uint32(BAD_DATA))
     flagged = built.flagged
