@@ -75,3 +75,19 @@ def test_holding_is_in_the_cycles_rms_and_the_limit_rejects() -> None:
     assert short_dwell.unchecked[0] & GEARHEAD_CONTINUOUS and not short_dwell.reasons[0] & GEARHEAD_CONTINUOUS
     single = _lift(0.5 * rms, None)
     assert not single.reasons[0] & GEARHEAD_CONTINUOUS and math.isinf(single.gearhead_continuous_limit[0])
+
+
+def test_without_stage_squares_every_other_output_is_the_same() -> None:
+    """The free gear's search solves without ``int T_j^2 dt`` (10 % of a solve): nothing else changes."""
+    from test_axes_ode import _random_axes, motor_chain
+
+    from motorsel.core.moves.bangbang import solve
+
+    p = _random_axes(60, seed=5)
+    motor, chain = motor_chain(p)
+    full = solve(motor, chain, p["dist"], p["ts"], k_max=np.inf)
+    lean = solve(motor, chain, p["dist"], p["ts"], k_max=np.inf, stage_squares=False)
+    assert np.any(full.stage_torque_square > 0.0) and np.all(lean.stage_torque_square == 0.0)
+    for key, value in full.__dict__.items():
+        if key != "stage_torque_square":
+            np.testing.assert_array_equal(getattr(lean, key), value, err_msg=key)

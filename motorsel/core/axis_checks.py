@@ -122,22 +122,24 @@ class Sub:
             mechanism_inertia=ax.mechanism_inertia + (move.load_inertia if linear else 0.0),
         )
 
-    def solve(self, ratio: FloatArray, direction: str, move_time: FloatArray | float) -> bangbang.BangBangResult:
+    def solve(self, ratio: FloatArray, direction: str, move_time: FloatArray | float,
+              stage_squares: bool = True) -> bangbang.BangBangResult:  # fmt: skip
         f = self.s.forces[direction]
         if self.s.profile is not None:
             return axis_profile.solve(self.s.profile, self.motor, self.chain(ratio, direction), self.s.move.distance,
                                       move_time, f.hold, f.static_friction)  # type: ignore[return-value]
         return bangbang.solve(self.motor, self.chain(ratio, direction), self.s.move.distance, move_time,
                               k_max=self.k_max, hold=f.hold, static_friction=f.static_friction,
-                              current_max=self.i_max)  # fmt: skip
+                              current_max=self.i_max, stage_squares=stage_squares)  # fmt: skip
 
-    def solve_all(self, ratio: FloatArray, move_time: FloatArray | float) -> dict[str, bangbang.BangBangResult]:
+    def solve_all(self, ratio: FloatArray, move_time: FloatArray | float,
+                  stage_squares: bool = True) -> dict[str, bangbang.BangBangResult]:  # fmt: skip
         """Every direction's move at ``ratio``; the two of ``direction = "both"`` in one solve (the candidates
         side by side, each with its direction's load: per candidate the solver's result does not depend on
-        what it is solved with), then split."""
+        what it is solved with), then split.  ``stage_squares`` as for :func:`bangbang.solve`."""
         dirs = directions(self.s.move)
         if len(dirs) == 1 or self.s.profile is not None:
-            return {d: self.solve(ratio, d, move_time) for d in dirs}
+            return {d: self.solve(ratio, d, move_time, stage_squares) for d in dirs}
         move, ax = self.s.move, self.s.move.axis
         assert ax is not None
         n = self.idx.size
@@ -164,7 +166,8 @@ class Sub:
         res = bangbang.solve(motor, chain, move.distance, two([move_time, move_time]), k_max=two([self.k_max] * 2),
                              hold=two([f.hold for f in fs]),
                              static_friction=two([f.static_friction for f in fs]),
-                             current_max=None if self.i_max is None else two([self.i_max] * 2))  # fmt: skip
+                             current_max=None if self.i_max is None else two([self.i_max] * 2),
+                             stage_squares=stage_squares)  # fmt: skip
         return {d: _half(res, i * n, (i + 1) * n) for i, d in enumerate(dirs)}
 
 
@@ -175,7 +178,7 @@ def _half(res: bangbang.BangBangResult, lo: int, hi: int) -> bangbang.BangBangRe
 def _objective(sub: Sub, ratio: FloatArray, objective: str) -> FloatArray:
     """The quantity the free gear minimises, the worse of the directions (inf where the move fails)."""
     worst = np.zeros(ratio.shape)
-    for r in sub.solve_all(ratio, sub.s.move.move_time).values():
+    for r in sub.solve_all(ratio, sub.s.move.move_time, stage_squares=False).values():  # k, copper loss only
         if objective == "peak":
             value = r.k * sub.motor.nominal_voltage * r.peak_current
         elif objective == "average":

@@ -260,25 +260,21 @@ def _motor_column(catalog: CatalogArrays, motor_index: np.ndarray, name: str) ->
 def _ratings(move: MoveSpec, catalog: CatalogArrays, res: EngineResult, factor: FloatArray | None) -> ratings.Ratings:
     """The datasheet ratings of every candidate of ``res`` (:mod:`motorsel.core.ratings`), solved with the
     winding at ``factor`` times ``R_25``."""
-    m = catalog.motors
-    mi = res.motor_index
 
-    def col(a: np.ndarray) -> np.ndarray:
-        return np.asarray(a, dtype=np.float64)[mi] if len(m) else np.zeros(len(res))
+    def col(name: str) -> FloatArray:
+        return _motor_column(catalog, res.motor_index, name)
 
-    r25 = col(m.terminal_resistance)
+    r25 = col("terminal_resistance")
+    rth_wh, rth_ha = col("thermal_resistance_winding_housing"), col("thermal_resistance_housing_ambient")
     with np.errstate(all="ignore"):
-        kt = col(m.stall_torque) * r25 / col(m.nominal_voltage)
-    i_cont = ratings.continuous_current(col(m.nominal_current), r25, col(m.thermal_resistance_winding_housing),
-                                        col(m.thermal_resistance_housing_ambient), col(m.max_winding_temperature),
+        kt = col("stall_torque") * r25 / col("nominal_voltage")
+    i_cont = ratings.continuous_current(col("nominal_current"), r25, rth_wh, rth_ha, col("max_winding_temperature"),
                                         move.ambient)  # fmt: skip
-    rth = col(m.thermal_resistance_winding_housing) + col(m.thermal_resistance_housing_ambient)
     valid = (res.reasons & BAD_DATA) == 0
     clt = res.axis.current_limited_time if res.axis is not None else None
-    cmax = move.current_max if move.current_max is not None else None
     r_move = None if factor is None else np.where(valid, r25 * factor, 1.0)
     return ratings.rate(res.motor_dissipation_avg, np.where(valid, r25, 1.0), np.where(valid, kt, 0.0),
-                        res.peak_current, i_cont, rth, move.ambient, cmax, clt, valid,
+                        res.peak_current, i_cont, rth_wh + rth_ha, move.ambient, move.current_max, clt, valid,
                         cycle=move.dwell is not None, resistance_move=r_move)  # fmt: skip
 
 

@@ -183,6 +183,7 @@ def solve(
     hold: ArrayLike = 0.0,
     static_friction: ArrayLike = 0.0,
     current_max: ArrayLike | None = None,
+    stage_squares: bool = True,
 ) -> BangBangResult:
     """Solve the loaded bang-bang move of every candidate.
 
@@ -208,6 +209,9 @@ def solve(
         ``k_t I_max``) wherever the voltage line would exceed it, along the voltage line ``+-k V_n`` elsewhere;
         ``k`` is the least voltage scale that makes the move in ``T_s`` with that current limit.  :data:`CLAMP`
         where no voltage does (or where the limit cannot start, stop or hold the load).
+    stage_squares : bool, optional
+        Compute ``stage_torque_square`` (about 10 % of a solve); False leaves it 0 (a search that only needs
+        ``k`` or the copper loss).
 
     Returns
     -------
@@ -265,7 +269,8 @@ def solve(
                 groups = [(ib, z0, _root.evaluate(rs, z0, z0, z0), np.zeros(0, dtype=np.int64))]
             for gi, k_g, ev, fl in groups:
                 jb = ib[gi]
-                part = _finish(rs.take(gi), v_all[jb], r_all[jb], k_g, ev, None if rs.clamp is None else i_max[jb])
+                part = _finish(rs.take(gi), v_all[jb], r_all[jb], k_g, ev, None if rs.clamp is None else i_max[jb],
+                               stage_squares)  # fmt: skip
                 reasons[jb] |= fl | part.pop("flags")
                 if rs.clamp is not None:  # the floor only where the limit binds (elsewhere it lies below T_s)
                     near = np.flatnonzero((part["clamped_time"] > 0.0) | ((reasons[jb] & CLAMP) != 0))
@@ -326,9 +331,10 @@ def _join(parts: list[dict]) -> dict:
 
 
 def _finish(r: ph.Reflected, v_n: FloatArray, res: FloatArray, k: FloatArray, ev: _root.Eval,
-            i_max: FloatArray | None = None) -> dict:  # fmt: skip
+            i_max: FloatArray | None = None, stage_squares: bool = True) -> dict:  # fmt: skip
     """Every output at the converged ``k`` from its evaluation ``ev`` (the moments, boundaries, torques);
-    ``i_max`` the servo drive's current limit (None: the voltage drive)."""
+    ``i_max`` the servo drive's current limit (None: the voltage drive); ``stage_squares``: ``int T_j^2 dt``
+    (else 0)."""
     u = k * v_n
     kt = r.stall * res / v_n
     ke = v_n * r.damping / r.stall
@@ -390,7 +396,8 @@ def _finish(r: ph.Reflected, v_n: FloatArray, res: FloatArray, k: FloatArray, ev
         "energy_returned": returned,
         "copper_loss": res * (sq1 + sq2),
         "peak_stage_torque": peak_st,
-        "stage_torque_square": stage_square_to(ev.p1, w_s, r.nn, ev.lgap) + stage_square_to(ev.p2, w_s, r.nn),
+        "stage_torque_square": (stage_square_to(ev.p1, w_s, r.nn, ev.lgap) + stage_square_to(ev.p2, w_s, r.nn)
+                                if stage_squares else np.zeros_like(r.nn)),
         "accel_speed": a_w,
         "accel_time": a_t,
         "accel_current": np.minimum((u - ke * a_w) / res, i_cap),
