@@ -42,7 +42,10 @@ def _a_of_b(l1: FloatArray, h1: FloatArray, b: FloatArray) -> FloatArray:
 
 
 def overdamped(r: sg.Rates, t: FloatArray, iters: int = 200) -> tuple[FloatArray, FloatArray, np.ndarray]:
-    """``(b, a, converged)`` for real eigenvalues (``r.over``), by a safeguarded Newton in ``b``."""
+    """``(b, a, converged)`` for real eigenvalues (``r.over``), by a safeguarded Newton in ``b``.
+
+    Each step works on the candidates not yet converged only (most take 2 steps; a few need the bisection's
+    ~50), so the cost follows the sum of the steps, not the slowest one times all."""
     with np.errstate(all="ignore"):
         l1, l2 = r.slow, r.alpha + r.root
         h1 = -0.5 * np.expm1(-l1 * t)
@@ -52,23 +55,30 @@ def overdamped(r: sg.Rates, t: FloatArray, iters: int = 200) -> tuple[FloatArray
         b = np.where((b > 0.0) & (b < hi), b, 0.5 * hi)
         _, s_t = sg.es(r, t)
         done = np.zeros(b.shape, dtype=bool)
+        act = np.arange(b.size)
+        ra, l1a, h1a, s_ta = r, l1, h1, s_t
+        ba, loa, hia = b, lo, hi
         for _ in range(iters):
-            a = _a_of_b(l1, h1, b)
-            e_b, s_b = sg.es(r, b)
-            f = s_b - sg.es(r, a)[1] + 0.5 * s_t
-            _, ds_b = sg.d_es(r, e_b, s_b)
-            ea_hat, sa_hat = sg.es_scaled(r, a)  # S'(a) a'(b) = (E(a) - alpha S(a)) e^{-l1 b} / e^{-l1 a}
-            df = ds_b - (ea_hat - r.alpha * sa_hat) * np.exp(-l1 * b)
-            lo = np.where(f < 0.0, b, lo)
-            hi = np.where(f > 0.0, b, hi)
-            bn = b - f / df
-            inside = (bn > lo) & (bn < hi) & np.isfinite(bn)
-            bn = np.where(inside, bn, 0.5 * (lo + hi))
-            conv = (np.abs(bn - b) <= 4.0 * _EPS * b) | (f == 0.0) | (hi - lo <= 4.0 * _EPS * hi)
-            b = np.where(done, b, bn)
-            done |= conv
-            if done.all():
+            a = _a_of_b(l1a, h1a, ba)
+            e_b, s_b = sg.es(ra, ba)
+            f = s_b - sg.es(ra, a)[1] + 0.5 * s_ta
+            _, ds_b = sg.d_es(ra, e_b, s_b)
+            ea_hat, sa_hat = sg.es_scaled(ra, a)  # S'(a) a'(b) = (E(a) - alpha S(a)) e^{-l1 b} / e^{-l1 a}
+            df = ds_b - (ea_hat - ra.alpha * sa_hat) * np.exp(-l1a * ba)
+            loa = np.where(f < 0.0, ba, loa)
+            hia = np.where(f > 0.0, ba, hia)
+            bn = ba - f / df
+            inside = (bn > loa) & (bn < hia) & np.isfinite(bn)
+            bn = np.where(inside, bn, 0.5 * (loa + hia))
+            conv = (np.abs(bn - ba) <= 4.0 * _EPS * ba) | (f == 0.0) | (hia - loa <= 4.0 * _EPS * hia)
+            b[act] = bn
+            done[act] = conv
+            keep = ~conv
+            if not keep.any():
                 break
+            act = act[keep]
+            ra, l1a, h1a, s_ta = ra.take(keep), l1a[keep], h1a[keep], s_ta[keep]
+            ba, loa, hia = bn[keep], loa[keep], hia[keep]
         a = _a_of_b(l1, h1, b)
         ok = done & np.isfinite(a) & (b > 0.0) & (a > b) & (a < t)
     return b, a, ok
@@ -138,10 +148,17 @@ def underdamped(res: FloatArray, ind: FloatArray, ke: FloatArray, kt: FloatArray
     l_c = res * res * inertia / (4.0 * ke * kt)
     b, a, ok = overdamped(sg.rates(res, l_c, ke, kt, inertia, critical=True), t)
     ratio = np.log(ind / l_c)
-    steps = int(min(max(np.ceil(np.max(ratio, initial=0.0) / np.log(_STEPS)), 1), _MAX_STEPS))
-    for j in range(1, steps + 1):
-        r = sg.rates(res, l_c * np.exp(ratio * (j / steps)), ke, kt, inertia)
-        b, a, conv = newton2(r, t, b, a, 60 if j == steps else 8)
+    # each candidate's own number of steps (a strongly underdamped one does not hold the others back)
+    steps = np.clip(np.ceil(ratio / np.log(_STEPS)), 1, _MAX_STEPS).astype(np.int64)
+    conv = np.zeros(b.shape, dtype=bool)
+    for j in range(1, int(np.max(steps, initial=1)) + 1):
+        act = np.flatnonzero(steps >= j)
+        last = steps[act] == j
+        for idx, it in ((act[~last], 8), (act[last], 60)):
+            if idx.size == 0:
+                continue
+            r = sg.rates(res[idx], l_c[idx] * np.exp(ratio[idx] * (j / steps[idx])), ke[idx], kt[idx], inertia[idx])
+            b[idx], a[idx], conv[idx] = newton2(r, t[idx], b[idx], a[idx], it)
     return b, a, ok & conv
 
 

@@ -79,13 +79,19 @@ def atanh_over_x(x: FloatArray) -> FloatArray:
 
 def es(r: Rates, t: FloatArray) -> tuple[FloatArray, FloatArray]:
     """``E(t)``, ``S(t)`` for ``t >= 0`` (any leading axes)."""
+    over = bool(np.all(r.over))
+    under = not over and not bool(np.any(r.over))
     with np.errstate(all="ignore"):
         e_slow = np.exp(-r.slow * t)
-        # overdamped: E = (e^{-l1 t} + e^{-l2 t}) / 2, S = e^{-l1 t} (1 - e^{-2 gamma t}) / (2 gamma)
-        e_over = 0.5 * (e_slow + np.exp(-(r.alpha + r.root) * t))
-        s_over = e_slow * t * expm1_over_x(-2.0 * r.root * t)
+        if not under:  # overdamped: E = (e^{-l1 t} + e^{-l2 t}) / 2, S = e^{-l1 t} (1 - e^{-2 gamma t}) / (2 gamma)
+            e_over = 0.5 * (e_slow + np.exp(-(r.alpha + r.root) * t))
+            s_over = e_slow * t * expm1_over_x(-2.0 * r.root * t)
+            if over:
+                return e_over, s_over
         e_under = e_slow * np.cos(r.root * t)
         s_under = e_slow * t * np.sinc(r.root * t / np.pi)
+        if under:
+            return e_under, s_under
     return np.where(r.over, e_over, e_under), np.where(r.over, s_over, s_under)
 
 
