@@ -224,3 +224,32 @@ def test_a_candidate_does_not_depend_on_its_batch():
         one = _solve({key: v[j : j + 1] for key, v in c.items()}, k_max=1.0)
         assert one.k[0] == pytest.approx(full.k[j], rel=1e-12)
         assert one.min_move_time[0] == pytest.approx(full.min_move_time[j], rel=1e-11, abs=0.0)
+
+
+def test_the_sampled_trajectory_follows_the_ode_between_the_switches():
+    """``inductive.trajectory`` (explain's picture 1) against ``solve_ivp``'s dense output, segment by segment."""
+    from scipy.integrate import solve_ivp
+
+    cases = {key: v[:12] for key, v in CASES.items()}
+    r = _solve(cases)
+    for j in range(12):
+        c = {key: float(v[j]) for key, v in cases.items()}
+        t1, t2, t_end, volt = r.switch_time[j], r.reverse_time[j], c["t"], r.voltage[j]
+        times = np.linspace(0.0, t_end, 57)
+        tr = ind.trajectory(c["res"], c["ind"], c["kt"], c["inertia"], volt, t1, t2, times, k_e=c["ke"])
+        y = np.zeros(3)
+        for u, ta, tb in ((volt, 0.0, t1), (-volt, t1, t2), (volt, t2, t_end)):
+
+            def rhs(_t, s, u=u):
+                return [(u - c["res"] * s[0] - c["ke"] * s[1]) / c["ind"], c["kt"] * s[0] / c["inertia"], s[1]]
+
+            scale_i, scale_w = r.peak_current[j], r.peak_speed[j]
+            atol = 1e-15 * np.array([scale_i, scale_w, c["dist"]])
+            sol = solve_ivp(rhs, (ta, tb), y, method="DOP853", rtol=1e-12, atol=atol, dense_output=True)
+            inside = (times >= ta) & (times <= tb)
+            ref = sol.sol(times[inside])
+            assert np.max(np.abs(tr["current"][inside] - ref[0])) <= 1e-7 * scale_i
+            assert np.max(np.abs(tr["speed"][inside] - ref[1])) <= 1e-7 * scale_w
+            assert np.max(np.abs(tr["position"][inside] - ref[2])) <= 1e-7 * c["dist"]
+            assert np.all(np.abs(tr["voltage"][inside & (times > ta) & (times < tb)]) == volt)
+            y = sol.y[:, -1]

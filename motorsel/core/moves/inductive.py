@@ -347,4 +347,43 @@ def min_move_time(
     return out
 
 
-__all__ = ["BAD_INPUT", "NO_CONVERGENCE", "REASON_TEXT", "UNDERDAMPED", "InductiveResult", "min_move_time", "solve"]
+def trajectory(motor_R: float, motor_L: float, k_t: float, J_total: float, voltage: float, switch_time: float,
+               reverse_time: float, times: ArrayLike, k_e: float | None = None) -> dict[str, FloatArray]:  # fmt: skip
+    """One candidate's move (the ``voltage`` and switch instants of :func:`solve`) sampled at ``times`` [s].
+
+    Closed form per segment (``+U`` up to ``t_1``, ``-U`` up to ``t_2``, ``+U`` after): the current and speed from
+    the segment's state transition, the position from the circuit equation integrated once,
+    ``k_e (x - x_0) = u tau - R (J / k_t)(w - w_0) - L (i - i_0)`` (``int i dt = (J / k_t) dw``).
+
+    Returns
+    -------
+    dict
+        ``current`` [A], ``speed`` [rad/s] (motor shaft), ``position`` [rad] (motor shaft), ``voltage`` [V] (the
+        terminal voltage), arrays shaped like ``times``.
+    """
+    ke = k_t if k_e is None else k_e
+    t = np.asarray(times, dtype=np.float64)
+    r = sg.rates(*(np.array([x], dtype=np.float64) for x in (motor_R, motor_L, ke, k_t, J_total)))
+    out = {key: np.zeros(t.shape) for key in ("current", "speed", "position", "voltage")}
+    i0, w0, x0 = np.zeros(1), np.zeros(1), np.zeros(1)
+    starts = (0.0, switch_time, reverse_time)
+    ends = (switch_time, reverse_time, np.inf)
+    with np.errstate(all="ignore"):
+        for sign, ta, tb in zip((1.0, -1.0, 1.0), starts, ends, strict=True):
+            inside = (t >= ta) & (t < tb) if tb < np.inf else t >= ta
+            tau = np.maximum(t[inside] - ta, 0.0)
+            i, w = sg.step(r, sign, i0, w0, tau)
+            x = x0 + (sign * tau - motor_R * J_total / k_t * (w - w0) - motor_L * (i - i0)) / ke
+            for key, val in (("current", i), ("speed", w), ("position", x)):
+                out[key][inside] = voltage * val
+            out["voltage"][inside] = sign * voltage
+            if tb < np.inf:
+                d = np.array([tb - ta])
+                i1, w1 = sg.step(r, sign, i0, w0, d)
+                x0 = x0 + (sign * d - motor_R * J_total / k_t * (w1 - w0) - motor_L * (i1 - i0)) / ke
+                i0, w0 = i1, w1
+    return out
+
+
+__all__ = ["BAD_INPUT", "NO_CONVERGENCE", "REASON_TEXT", "UNDERDAMPED", "InductiveResult", "min_move_time", "solve",
+           "trajectory"]
