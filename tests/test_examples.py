@@ -66,9 +66,13 @@ def test_disk_drive_seek(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
     assert r.move.objective == "peak"
     peak = [x["input_power_peak"] for x in c]
     assert peak == sorted(peak)
-    assert all(x["gear_ratio"] <= 3.0 for x in c)
-    assert all(0.2 <= x["eta"] <= 0.35 for x in c)
+    assert all(x["gear_ratio"] <= 6.0 for x in c)
+    assert all(0.2 <= x["eta"] <= 0.4 for x in c)
     assert all(x["tau_s"] < 10 for x in c)
+    # solved with the winding inductance (issue 10): no candidate carries the "L/R neglected" flag, and the maxon
+    # EC 496655 and 539487, third to sixth without L (their L / R is 22-26 % of the move), are out of the top ten
+    assert not any("inductance (L/R" in u for x in c for u in x["unchecked"])
+    assert not {"496655", "539487"} & {x["part_number"] for x in c}
     assert next(iter(r.rejected_by_reason())) == "supply voltage above the limit"
 
 

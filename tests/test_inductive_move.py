@@ -240,7 +240,7 @@ def test_the_sampled_trajectory_follows_the_ode_between_the_switches():
         y = np.zeros(3)
         for u, ta, tb in ((volt, 0.0, t1), (-volt, t1, t2), (volt, t2, t_end)):
 
-            def rhs(_t, s, u=u):
+            def rhs(_t, s, u=u, c=c):
                 return [(u - c["res"] * s[0] - c["ke"] * s[1]) / c["ind"], c["kt"] * s[0] / c["inertia"], s[1]]
 
             scale_i, scale_w = r.peak_current[j], r.peak_speed[j]

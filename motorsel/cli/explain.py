@@ -304,12 +304,21 @@ def render(ex: Explanation) -> None:
         f"{_g(ph['reversal_motor_speed'] * _RPM)} rpm, load speed {_g(ph['reversal_load_speed'] * _RPM)} rpm.",
         soft_wrap=True,
     )
+    if ph.get("second_switch_time") is not None:
+        out.print(
+            f"[bold]Inductance[/]: L/R = {_g(ph['electrical_time_constant'] * 1e3)} ms, solved in the move: the "
+            f"voltage reverses at {_g(ph['reversal_time'] * 1e3)} ms and returns to +U at "
+            f"{_g(ph['second_switch_time'] * 1e3)} ms to bring the braking current to zero at rest "
+            "(docs/inductance.md).",
+            soft_wrap=True,
+        )
     out.print(
         f"[bold]Drive[/]: supply {_g(c['voltage'])} V (k = {c['voltage_fraction']:.4g} of nominal), stall current "
         f"{_g(c['stall_current'])} A, peak current {_g(c['peak_current'])} A, peak speed "
         f"{_g(c['peak_speed'] * _RPM)} rpm, peak torque at the load {_g(c['peak_torque'] * 1e3)} mN·m.\n"
-        f"[bold]Power[/]: input at stall {_g(c['input_power_stall'])} W, just after reversal "
-        f"{_g(c['input_power_peak'])} W, average {_g(c['input_power_avg'])} W; motor dissipation "
+        f"[bold]Power[/]: input at stall {_g(c['input_power_stall'])} W, "
+        + ("peak " if ph.get("second_switch_time") is not None else "just after reversal ")
+        + f"{_g(c['input_power_peak'])} W, average {_g(c['input_power_avg'])} W; motor dissipation "
         f"{_g(c['motor_dissipation_avg'])} W"
         + (" averaged over the cycle" if m.dwell is not None else " over the move")
         + f"; shortest move within every limit {_g(c['min_move_time'] * 1e3)} ms.",
@@ -322,7 +331,8 @@ def render(ex: Explanation) -> None:
         out.print(pt)
 
     gm = ex.general
-    gt = Table(title=f"Other moves with this setup (Eqs. 51-52 at {_g(gm['operating_voltage'])} V; and within every "
+    how = "the move with L" if gm.get("inductance") else "Eqs. 51-52"
+    gt = Table(title=f"Other moves with this setup ({how} at {_g(gm['operating_voltage'])} V; and within every "
                f"limit: supply up to {_g(gm['voltage_limit'])} V, current, speed, torque, heat)", title_justify="left",
                pad_edge=False)  # fmt: skip
     for col in ("distance", "time at U", "time within limits", "time", "distance at U", "distance within limits"):

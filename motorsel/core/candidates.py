@@ -30,10 +30,12 @@ from motorsel.core.spec import (
     INDUCTANCE,
     INDUCTANCE_NEGLECTED,
     INDUCTANCE_SHARE,
+    INDUCTANCE_SOLVE_SHARE,
     SPEED,
     THERMAL,
     WINDING,
     MoveSpec,
+    uses_paper_engine,
 )
 
 GEAR, GEARHEAD, DIRECT = (COUPLINGS.index(k) for k in ("gear", "gearhead", "direct"))
@@ -152,6 +154,9 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
     with np.errstate(invalid="ignore", divide="ignore"):
         tau_e = ind / r_m
     unchecked |= np.where(np.isfinite(ind), np.uint32(0), np.uint32(INDUCTANCE))
+    # the paper engine solves the move with L where L / R is above INDUCTANCE_SOLVE_SHARE of the move time (and
+    # clears the flag where it did); the loaded engine (servo drive, real axes) does not yet
+    solve_l = np.isfinite(tau_e) & (tau_e > INDUCTANCE_SOLVE_SHARE * move.move_time) & uses_paper_engine(move)
     unchecked |= np.where(np.isfinite(tau_e) & (tau_e > INDUCTANCE_SHARE * move.move_time),
                           np.uint32(INDUCTANCE_NEGLECTED), np.uint32(0))  # fmt: skip
     unchecked |= np.where(torque_known, np.uint32(0), np.uint32(GEARHEAD_TORQUE))
@@ -213,6 +218,7 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
         winding_limit=winding_limit,
         rho_input=rho_in,
         max_continuous_torque=max_cont,
+        inductance=np.where(solve_l, clean(ind), 0.0),
     )
 
 

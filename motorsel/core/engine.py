@@ -67,6 +67,12 @@ feasible candidate can carry ``unchecked`` bits, which a caller must show next t
   rejected rather than ranked on an unchecked limit.  At or below its nominal voltage a motor stays within
   its own rating and only carries the ``unchecked`` bit.
 
+Winding inductance (:mod:`motorsel.core.inductance`): where the datasheet gives ``L`` and ``L / R`` exceeds 0.1 %
+of the move time, the move above is replaced by the time-optimal move with ``L`` (``+U, -U, +U``) at the same
+ratio and ``rho``: every physical quantity and limit, the free gear's ratio (above 1 %), ``"auto"`` and
+``min_move_time`` are those of the move with ``L``; ``T_m``, ``tau_s``, the psi's and ``fit`` stay the paper's
+normalised quantities (``docs/drives.md``, "Inductance").
+
 Input powers are electrical (``U i``).  The paper's ``P_io = 4 P_m`` holds for an ideal motor, whose data
 satisfy ``V_n^2 = R_m Q_mo N_m_inf``; real datasheets satisfy it only to their rounding (0.3 % for the
 maxon RE 40 148867), so ``input_power_* = psi_*(eta, tau_s*) P_l c`` with ``c = V_n^2 / (R_m Q_mo N_m_inf)``:
@@ -158,6 +164,7 @@ from motorsel.core.spec import (
     EngineResult,
     MoveSpec,
     check_range,
+    uses_paper_engine,
 )
 
 
@@ -185,7 +192,7 @@ def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, su
            light: bool = False) -> EngineResult:  # fmt: skip
     """One evaluation with the winding at ``factor`` times ``R_25`` (None: cold), of the candidates ``subset``
     (None: all), without ``min_move_time`` if ``light``."""
-    if move.axis is not None or move.drive_mode == "servo" or move.profile != "optimal":
+    if not uses_paper_engine(move):
         from motorsel.core.engine_axis import evaluate_axis
 
         # the servo move and the prescribed profiles are the loaded engine's; without an axis on the paper's

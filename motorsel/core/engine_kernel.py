@@ -10,23 +10,19 @@ import dataclasses
 
 import numpy as np
 
-from motorsel.core import optimum, theory
+from motorsel.core import engine_rho, inductance, optimum, theory
 from motorsel.core.candidates import build
 from motorsel.core.catalog_arrays import CatalogArrays
+from motorsel.core.engine_rho import RHO_MAX  # noqa: F401  (re-exported: axis_rho)
 from motorsel.core.limits import LIMIT_RTOL, MOVE_LIMIT_BITS, Candidates, check, operating_point
 from motorsel.core.numerics import FloatArray, ln_cosh_over_sq
 from motorsel.core.shortest import fastest_ratio, longest_distance, shortest_time
 from motorsel.core.spec import (
     BAD_DATA,
     COUPLINGS,
-    CURRENT,
     FLAGGED,
-    GEARHEAD_TORQUE,
+    INDUCTANCE_NEGLECTED,
     NO_SERIES_RESISTANCE,
-    OVERDRIVE,
-    THERMAL,
-    VOLTAGE,
-    WINDING,
     EngineResult,
     MoveSpec,
 )
@@ -34,10 +30,6 @@ from motorsel.core.spec import (
 BLOCK = 1 << 14
 """Candidates per block."""
 
-RHO_MAX = 1e6
-"""Largest series resistance ratio ``R_e / R_m`` tried by ``"auto"``."""
-
-_AUTO_ITERATIONS = 42  # bisection steps in log(1 + rho): resolution 14 / 2^42 ~ 3e-12 relative in 1 + rho
 
 _FIT_PSI = {"rated": "rated", "peak": "peak", "average": "average", "time": "rated", "mass": "rated", "price": "rated"}
 """Which of the paper's optimisations sets the free-gear eta (and eta_opt, fit) for each ranking objective."""
@@ -150,6 +142,21 @@ def _block(
 
     # ---- the move at tau_s*, eta, and its limits
     op = operating_point(p, eta, ome, ratio, rho, ts_move, dist, move)
+    solved_l = np.zeros(tau.shape)
+    sel = inductance.selected(p)
+    if sel.size:  # the winding inductance is a visible share of the move: the move with L, its ratio
+        ratio, eta, ome = ratio.copy(), eta.copy(), ome.copy()
+        free_l = inductance.ratio_selected(p, move)
+        if free_l.size:
+            ratio[free_l] = inductance.free_ratio(p.take(free_l), ratio[free_l], rho[free_l], move, eta_objective)
+            eta[free_l] = theory.eta_from_gear(ratio[free_l], im[free_l], il)
+            ome[free_l] = theory.one_minus_eta_from_gear(ratio[free_l], im[free_l], il)
+        op_l, ok = inductance.operating_point(p.take(sel), ratio[sel], rho[sel], ts_move, dist, move)
+        for key, val in op.items():
+            val = np.array(val, copy=True)
+            val[sel] = op_l[key]
+            op[key] = val
+        solved_l[sel] = ok
     psi_iav = op["psi_iav"]
     fit_psi = {"rated": op["psi_io"], "peak": op["psi_ir"], "average": psi_iav}[fit_objective]
     fit_opt = theory.psi(fit_objective, eta_opt, tau_s, 1.0 - eta_opt)
@@ -170,6 +177,7 @@ def _block(
         "voltage_limit": voltage_limit,
         "current_limit": current_limit,
         "reasons": reasons,
+        "inductance_solved": solved_l,
     }
 
 
@@ -208,6 +216,7 @@ _FLOAT_OUTPUTS = (
     "voltage_limit",
     "current_limit",
     "ome",
+    "inductance_solved",
 )
 """Every float array :func:`_block` returns (the operating point's, then the choice of ratio and limits')."""
 
@@ -230,85 +239,6 @@ def _run(
         for name, arr in out.items():
             arr[sl] = res[name]
     return out
-
-
-_FALL_WITH_RHO = CURRENT | GEARHEAD_TORQUE | THERMAL | WINDING | OVERDRIVE
-"""Limits whose values fall as the series resistance grows (lower bounds on ``rho``): the voltage scale ``k``
-(so the overdrive rule), the currents and torques, and the motor's share of the dissipation; verified on the
-bundled catalogue by ``tests/test_engine_auto_rho.py``."""
-
-
-def _auto_rho(
-    p: Candidates, move: MoveSpec, reasons0: np.ndarray, eta_objective: str, fit_objective: str
-) -> tuple[FloatArray, np.ndarray]:
-    """The smallest ``rho`` that makes each candidate feasible (see the engine docstring).
-
-    The limits that fall with ``rho`` (:data:`_FALL_WITH_RHO`, and the supply limit ``k <= 1`` without a
-    ``voltage_max``) give a lower bound, found by bisection in ``ln(1 + rho)`` with the free gear at the
-    objective's ratio for each trial ``rho``; the supply voltage (with a ``voltage_max``) and the peak speed
-    rise with ``rho``, so if they fail at that lower bound no ``rho`` works.  Returns ``rho`` (0 where none is
-    needed or none exists) and a bool mask of the candidates for which no ``rho <= RHO_MAX`` works.
-    """
-    n = reasons0.shape[0]
-    rho = np.zeros(n)
-    fails = np.zeros(n, dtype=bool)
-    lower = _FALL_WITH_RHO | (0 if move.voltage_max is not None else VOLTAGE)
-    todo = np.flatnonzero((reasons0 & np.uint32(lower)) != 0)
-    if todo.size == 0:
-        return rho, fails
-    sub = p.take(todo)
-
-    def lower_ok(r: FloatArray) -> np.ndarray:
-        return _run(sub, r, move, eta_objective, fit_objective, lower)["reasons"] == 0
-
-    reachable = lower_ok(np.full(todo.size, RHO_MAX))
-    fails[todo[~reachable]] = True
-    todo = todo[reachable]
-    if todo.size == 0:
-        return rho, fails
-    sub = sub.take(reachable)
-    s_hi = np.full(todo.size, np.log1p(RHO_MAX))
-    s_lo = np.zeros(todo.size)
-    for _ in range(_AUTO_ITERATIONS):
-        mid = 0.5 * (s_lo + s_hi)
-        ok = lower_ok(np.expm1(mid))
-        s_hi = np.where(ok, mid, s_hi)
-        s_lo = np.where(ok, s_lo, mid)
-    r = np.expm1(s_hi)
-    all_ok = _run(sub, r, move, eta_objective, fit_objective)["reasons"] == 0
-    rho[todo] = np.where(all_ok, r, 0.0)
-    fails[todo] = ~all_ok
-    if np.any(~all_ok):  # the free gear's ratio can jump with rho, so feasibility need not be monotone: a scan
-        bad = np.flatnonzero(~all_ok)
-        r_scan, ok_scan = _scan_rho(sub.take(bad), move, eta_objective, fit_objective)
-        rho[todo[bad]] = np.where(ok_scan, r_scan, 0.0)
-        fails[todo[bad]] = ~ok_scan
-    return rho, fails
-
-
-_SCAN_STEP = 1.015  # the scan of rho where the bisection's bound is not feasible (1.5 % steps)
-
-
-def _scan_rho(p: Candidates, move: MoveSpec, eta_objective: str, fit_objective: str) -> tuple[FloatArray, np.ndarray]:
-    """The first feasible ``rho`` on a log grid from 1e-4 to :data:`RHO_MAX` in 1.5 % steps (all candidates and
-    grid points in one evaluation), refined by bisection against the grid point below; ``(rho, found)``."""
-    grid = np.concatenate([[0.0], np.exp(np.arange(np.log(1e-4), np.log(RHO_MAX), np.log(_SCAN_STEP)))])
-    m, g = len(p), grid.size
-    tiled = p.take(np.tile(np.arange(m), g))
-    ok = (_run(tiled, np.repeat(grid, m), move, eta_objective, fit_objective)["reasons"] == 0).reshape(g, m)
-    found = ok.any(axis=0)
-    j = np.argmax(ok, axis=0)
-    hi = grid[j]
-    lo = grid[np.maximum(j - 1, 0)]
-    act = np.flatnonzero(found & (j > 0))
-    for _ in range(40):
-        if act.size == 0:
-            break
-        mid = 0.5 * (lo[act] + hi[act])
-        good = _run(p.take(act), mid, move, eta_objective, fit_objective)["reasons"] == 0
-        hi[act] = np.where(good, mid, hi[act])
-        lo[act] = np.where(good, lo[act], mid)
-    return np.where(found, hi, 0.0), found
 
 
 def _positive(x: FloatArray) -> np.ndarray:
@@ -344,6 +274,16 @@ def other_moves(
             t_out[ok, col] = shortest_time(c.take(ok), *args, float(dist), move)
         for col, ts in enumerate(t):
             d_out[ok, col] = longest_distance(c.take(ok), *args, float(ts), move)
+        lk = ok[c.inductance[ok] > 0.0]  # the candidates whose move is solved with the inductance
+        if lk.size:
+            cl, gl, rl = c.take(lk), res.gear_ratio[lk], res.rho[lk]
+            for col, dist in enumerate(d):
+                t_l, solved = inductance.shortest_time(cl, gl, rl, float(dist), move, t_out[lk, col])
+                t_out[lk, col] = np.where(solved, t_l, t_out[lk, col])
+            for col, ts in enumerate(t):
+                op, solved = inductance.operating_point(cl, gl, rl, float(ts), 1.0, move)
+                d_l = longest_distance(cl, None, None, gl, rl, float(ts), move, op=op)
+                d_out[lk, col] = np.where(solved, d_l, d_out[lk, col])
     return res, t_out, d_out
 
 
@@ -361,16 +301,21 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
         # "auto", at rho = 0, after which rho makes that ratio feasible if needed)
         gear = np.flatnonzero(params.free & valid)
         if gear.size:
-            g_fast, _, _ = fastest_ratio(params.take(gear), rho_in[gear], move.distance, move)
+            g_fast, _, t_fast = fastest_ratio(params.take(gear), rho_in[gear], move.distance, move)
+            sub_l = inductance.ratio_selected(params.take(gear), move)  # the fastest ratio with L, from there
+            if sub_l.size:
+                g_fast[sub_l] = inductance.free_ratio(params.take(gear[sub_l]), g_fast[sub_l], rho_in[gear[sub_l]],
+                                                      move, "time", guess=t_fast[sub_l])  # fmt: skip
             ratio = params.ratio.copy()
             ratio[gear] = g_fast
             eval_params = dataclasses.replace(params, ratio=ratio, free=np.zeros(n, dtype=bool))
     out = _run(eval_params, rho_in, move, fit_objective, fit_objective)
     extra = np.zeros(n, dtype=np.uint32)
     if move.series_resistance == "auto":
-        rho_auto, no_rho = _auto_rho(
-            eval_params, move, np.where(valid, out["reasons"], 0).astype(np.uint32), fit_objective, fit_objective
-        )
+        rho_auto, no_rho = engine_rho.auto_rho(
+            eval_params, move, np.where(valid, out["reasons"], 0).astype(np.uint32),
+            lambda c, r, bits=MOVE_LIMIT_BITS: _run(c, r, move, fit_objective, fit_objective, bits),
+        )  # fmt: skip
         need = np.flatnonzero(rho_auto > 0.0)
         if need.size:
             redo = _run(eval_params.take(need), rho_auto[need], move, fit_objective, fit_objective)
@@ -388,6 +333,15 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
             eval_params.take(blk), out["eta"][blk], ome[blk], out["gear_ratio"][blk], out["rho"][blk],
             move.distance, move,
         )  # fmt: skip
+    l_solved = out.pop("inductance_solved") > 0.0
+    in_ok = np.zeros(n, dtype=bool)
+    in_ok[ok] = True
+    sel = np.flatnonzero(l_solved & in_ok)
+    if sel.size:  # with the winding inductance
+        t_l, ok_l = inductance.shortest_time(eval_params.take(sel), out["gear_ratio"][sel], out["rho"][sel],
+                                             move.distance, move, min_time[sel])  # fmt: skip
+        min_time[sel] = np.where(ok_l, t_l, min_time[sel])  # (unsolved: the move without L)
+    unchecked = np.where(l_solved, unchecked & np.uint32(~INDUCTANCE_NEGLECTED & 0xFFFFFFFF), unchecked)
     out["min_move_time"] = min_time
 
     out["gearhead_rms_torque"] = np.where(params.gearhead, out["gearhead_rms_torque"], 0.0)  # a gearhead's only

@@ -60,6 +60,7 @@ class Candidates:
     winding_limit: FloatArray  # T_max - T_amb [K] (inf where unchecked)
     rho_input: FloatArray  # rho from MoveSpec ("rho" / "ohm"), 0 for "none" / "auto"
     max_continuous_torque: FloatArray  # gearhead max continuous output torque [N m] (inf: none, unknown, no dwell)
+    inductance: FloatArray  # [H] where the move is solved with it (motorsel.core.inductance), else 0
 
     def take(self, sl: slice | np.ndarray) -> Candidates:
         return Candidates(**{k: v[sl] for k, v in self.__dict__.items()})

@@ -167,15 +167,19 @@ def longest_distance(
     rho: FloatArray,
     move_time: FloatArray | float,
     move: MoveSpec,
+    op: dict[str, FloatArray] | None = None,
 ) -> FloatArray:
     """The longest distance [rad] covered in ``move_time`` [s] within every limit of ``move`` (closed form).
 
     At a fixed time the voltage scale, currents, speed and torque are proportional to the distance and the
     dissipation and winding rise to its square, so each limit allows ``D_1 (limit / value_1)^(1/p)`` with
-    ``value_1`` at the distance ``D_1 = 1 rad``.
+    ``value_1`` at the distance ``D_1 = 1 rad``.  ``op``: that operating point if given (the move with the
+    winding inductance, :mod:`motorsel.core.inductance`: a linear system too, the same scaling holds), else the
+    paper's.
     """
     ts = np.asarray(move_time, dtype=np.float64)
-    op = operating_point(c, eta, ome, ratio, rho, ts, 1.0, move)
+    if op is None:
+        op = operating_point(c, eta, ome, ratio, rho, ts, 1.0, move)
     voltage_limit, current_limit = limits(c, rho, move)
     overdrive_limit = np.where(np.isfinite(c.winding_limit), np.inf, 1.0)
     best = np.full(np.broadcast(op["voltage"], ts).shape, np.inf)

@@ -54,7 +54,12 @@ GEARHEAD_CONTINUOUS = 1 << 22  # the gearhead's RMS output torque over the cycle
 INDUCTANCE_SHARE = 0.05
 """The share of the move time above which the electrical time constant ``L / R`` the model neglects is flagged:
 the current then lags the voltage by a visible part of the move, and the voltage the move needs is understated
-(by several per cent at 5 %, by tens of per cent at 20 %)."""
+(by several per cent at 5 %, by tens of per cent at 20 %).  The paper engine solves the move with ``L``
+(:mod:`motorsel.core.inductance`) and flags only the candidates it could not solve so."""
+
+INDUCTANCE_SOLVE_SHARE = 1e-3
+"""The share of the move time above which the paper engine solves the move with the winding inductance
+(:mod:`motorsel.core.inductance`); below it the voltage the move needs changes by less than about 0.3 %."""
 
 PROFILE_KINDS: tuple[str, ...] = ("optimal", "triangle", "trapezoid", "s-curve")
 """``MoveSpec.profile``: the time-optimal move (default) or a prescribed profile every candidate must follow
@@ -463,3 +468,9 @@ class EngineResult:
 
     def __len__(self) -> int:
         return int(self.motor_index.shape[0])
+
+
+def uses_paper_engine(move: MoveSpec) -> bool:
+    """Whether ``move`` is solved by the paper's engine (:mod:`motorsel.core.engine_kernel`: a voltage drive on a
+    bare inertia, the optimal move) rather than the loaded one (:mod:`motorsel.core.engine_axis`)."""
+    return move.axis is None and move.drive_mode != "servo" and move.profile == "optimal"

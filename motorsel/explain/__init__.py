@@ -35,6 +35,7 @@ from motorsel.explain.axis import AXIS_ASSUMPTIONS, axis_parts
 from motorsel.explain.compare import compare
 from motorsel.explain.curves import (
     fig3_position,
+    inductive_move,
     min_time_at_ratio,
     move_curves,
     ratio_sweep,
@@ -325,7 +326,7 @@ def explain(
     d = _derived(cspec, motor, cand, gh)
     warm = _at_winding(motor, float(eng.resistance_factor(res, one)[0]))  # the motor the move was solved for
     curves = {
-        "move": move_curves(cspec, warm, cand, samples),
+        "move": move_curves(cspec, warm, cand, samples, with_l := inductive_move(cspec, one, res)),
     }
     curves["speed_torque"] = speed_torque_curves(cspec, warm, cand, curves["move"])
     curves["ratio_sweep"] = ratio_sweep(cspec, arrays, mi, cand, warm, samples)
@@ -335,7 +336,7 @@ def explain(
     limits = _limits(cand, res)
     points = plane.add(curves["speed_torque"], limits, spec=cspec, motors=one.motors, cand=cand, k_t=d["k_t"],
                        k_e=d["k_e"], travel=cand["gear_ratio"] * cspec.distance, holding_torque=0.0)  # fmt: skip
-    general = general_moves(cspec, cand, motor, one)
+    general = general_moves(cspec, cand, motor, one, inductive_move=with_l)
     direct = direct_drive(request, arrays, mi, closest)
     notes = []
     if bool(arrays.motors.flagged[mi]):

@@ -9,19 +9,83 @@ from typing import Any
 import numpy as np
 
 from motorsel.core import engine as eng
-from motorsel.core import optimum, theory
+from motorsel.core import inductance, optimum, theory
+from motorsel.core.candidates import build
 from motorsel.core.catalog_arrays import CatalogArrays, GearheadPairArrays
+from motorsel.core.moves import inductive
 from motorsel.selection import _subset
 
 F = np.ndarray
 
 
-def move_curves(spec: eng.MoveSpec, motor: dict[str, Any], cand: dict[str, Any], samples: int = 401) -> dict:
+def inductive_move(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult) -> dict[str, float] | None:
+    """The move with the winding inductance of the single candidate of ``res`` (``evaluate(spec, one)``), as the
+    engine solved it (:mod:`motorsel.core.inductance`), or None where the engine used the paper's move."""
+    factor = eng.resistance_factor(res, one)
+    c = build(spec, one, factor).params
+    if spec.axis is not None or not len(c) or c.inductance[0] <= 0.0 or res.gear_ratio[0] <= 0.0:
+        return None
+    ratio, rho = res.gear_ratio[:1], res.rho[:1]
+    sol = inductance.solve(c, ratio, rho, spec.move_time, spec.distance, spec)
+    if not sol.feasible[0]:
+        return None
+    kt = float(c.stall_torque[0] * c.resistance[0] / c.nominal_voltage[0])
+    return {
+        "resistance": float(c.resistance[0] * (1.0 + rho[0])),  # the circuit's: winding + series resistor
+        "inductance": float(c.inductance[0]),
+        "k_t": kt,
+        "k_e": float(c.nominal_voltage[0] / c.no_load_speed[0]),
+        "inertia": float(c.inertia[0] + spec.load_inertia / ratio[0] ** 2),
+        "voltage": float(sol.voltage[0]),
+        "switch_time": float(sol.switch_time[0]),
+        "reverse_time": float(sol.reverse_time[0]),
+    }
+
+
+def _inductive_curves(spec: eng.MoveSpec, cand: dict[str, Any], lm: dict[str, float], samples: int) -> dict:
+    """:func:`move_curves` for the move with the inductance: ``+U`` to ``t_1``, ``-U`` to ``t_2``, ``+U`` to ``T``
+    (the current is continuous; both switches are sampled)."""
+    t_1, t_2 = lm["switch_time"], lm["reverse_time"]
+    t = np.unique(np.concatenate([np.linspace(0.0, spec.move_time, samples), [t_1, t_2]]))
+    tr = inductive.trajectory(lm["resistance"], lm["inductance"], lm["k_t"], lm["inertia"], lm["voltage"], t_1, t_2, t,
+                              k_e=lm["k_e"])  # fmt: skip
+    g_ratio, rho = cand["gear_ratio"], cand["rho"]
+    current, voltage = tr["current"], tr["voltage"]
+    a_r = t_1 / spec.move_time
+    r_m = lm["resistance"] / (1.0 + rho)
+    return {
+        "alpha": t / spec.move_time,
+        "time": t,
+        "decelerating": t >= t_1,
+        "load_speed": tr["speed"] / g_ratio,
+        "motor_speed": tr["speed"],
+        "position": tr["position"] / g_ratio,
+        "current": current,
+        "torque": lm["k_t"] * current,
+        "voltage": voltage,
+        "supply_power": voltage * current,
+        "motor_dissipation": current * current * r_m,
+        "reversal_alpha": a_r,
+        "reversal_time": t_1,
+        "gamma": 0.5 * cand["eta"] * cand["tau_s"] / (1.0 + rho),
+        # with the inductance: the second switch, and where the first one leaves the load
+        "second_switch_time": t_2,
+        "reversal_position": float(np.interp(t_1, t, tr["position"])) / g_ratio,
+        "reversal_motor_speed": float(np.interp(t_1, t, tr["speed"])),
+        "electrical_time_constant": lm["inductance"] / lm["resistance"],
+    }
+
+
+def move_curves(spec: eng.MoveSpec, motor: dict[str, Any], cand: dict[str, Any], samples: int = 401,
+                inductive_move: dict[str, float] | None = None) -> dict:  # fmt: skip
     """The move against time (picture 1): speed, position, current, torque, supply voltage and power.
 
     ``alpha`` runs over [0, 1] with the reversal instant ``alpha_r`` included twice (the left and right
-    limits), so the jump of current and power is drawn vertical.
+    limits), so the jump of current and power is drawn vertical.  With ``inductive_move``
+    (:func:`inductive_move`) the move with the winding inductance, whose current has no jump.
     """
+    if inductive_move is not None:
+        return _inductive_curves(spec, cand, inductive_move, samples)
     v = motor["values"]
     vn, n0, q0, rm = v["nominal_voltage"], v["no_load_speed"], v["stall_torque"], v["terminal_resistance"]
     k, rho, g_ratio = cand["voltage_fraction"], cand["rho"], cand["gear_ratio"]

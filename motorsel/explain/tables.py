@@ -12,6 +12,7 @@ import numpy as np
 from motorsel.core import engine as eng
 from motorsel.core import optimum, theory
 from motorsel.core.catalog_arrays import CatalogArrays
+from motorsel.core.moves import inductive
 from motorsel.explain.datasheet import _OBJ_PSI, _one_candidate
 from motorsel.move import MoveRequest
 from motorsel.selection import RankResult, apply_filter
@@ -22,7 +23,10 @@ F = np.ndarray
 def _phases(spec: eng.MoveSpec, cand: dict[str, Any], d: dict, mv: dict) -> dict:
     a_r = mv["reversal_alpha"]
     t_r = a_r * spec.move_time
-    nu_r = float(theory.position_profile(a_r, mv["gamma"]))
+    if "reversal_position" in mv:  # the move with the winding inductance (its own trajectory)
+        nu_r = mv["reversal_position"] / spec.distance
+    else:
+        nu_r = float(theory.position_profile(a_r, mv["gamma"]))
     return {
         "acceleration": {"start": 0.0, "end": t_r, "duration": t_r, "distance": nu_r * spec.distance},
         "deceleration": {
@@ -33,8 +37,10 @@ def _phases(spec: eng.MoveSpec, cand: dict[str, Any], d: dict, mv: dict) -> dict
         },
         "reversal_alpha": a_r,
         "reversal_time": t_r,
-        "reversal_motor_speed": cand["peak_speed"],
-        "reversal_load_speed": cand["peak_speed"] / cand["gear_ratio"],
+        "reversal_motor_speed": mv.get("reversal_motor_speed", cand["peak_speed"]),
+        "reversal_load_speed": mv.get("reversal_motor_speed", cand["peak_speed"]) / cand["gear_ratio"],
+        "second_switch_time": mv.get("second_switch_time"),
+        "electrical_time_constant": mv.get("electrical_time_constant"),
         "average_load_speed": spec.distance / spec.move_time,
         "gamma": mv["gamma"],
     }
@@ -77,11 +83,13 @@ def general_moves(
     motor: dict[str, Any],
     one: CatalogArrays,
     factors: Sequence[float] = (0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 10.0),
+    inductive_move: dict[str, float] | None = None,
 ) -> dict:
     """Moves in general (Eqs. 50-53): this setup (ratio, series resistance) on other distances and times.
 
-    At the operating supply ``U`` (the voltage chosen for the move: Eqs. 51/52), and the fastest and farthest
-    moves within every limit of the move file (voltage, current, speed, gearhead torque, dissipation,
+    At the operating supply ``U`` (the voltage chosen for the move: Eqs. 51/52, or with ``inductive_move``
+    (:func:`motorsel.explain.curves.inductive_move`) the move with the winding inductance), and the fastest and
+    farthest moves within every limit of the move file (voltage, current, speed, gearhead torque, dissipation,
     winding), which the engine computes.
     """
     v = motor["values"]
@@ -99,13 +107,24 @@ def general_moves(
         g = min(max(float(g_ratio), lo, spec.ratio_min), hi, spec.ratio_max)
         fixed = dataclasses.replace(fixed, ratio_min=g, ratio_max=g)
     _, t_lim, d_lim = eng.other_moves(fixed, one, dists, times)
+    if inductive_move is None:
+        t_at_u = theory.time_for_distance(dists, eta, t_ms, n_op)
+        d_at_u = theory.distance_in_time(times, eta, t_ms, n_op)
+    else:  # the move with L at U: the shortest time at k = 1 of U; the distance, linear in U at a fixed time
+        lm = inductive_move
+        args = (lm["resistance"], lm["inductance"], lm["k_t"], lm["inertia"])
+        u = lm["voltage"]
+        t_at_u = inductive.min_move_time(*args, g_ratio * dists, u, 1.0, k_e=lm["k_e"])
+        per_rad = inductive.solve(*args, g_ratio, times, u, k_e=lm["k_e"])  # 1 rad at the load
+        d_at_u = np.where(per_rad.k > 0.0, 1.0 / np.where(per_rad.k > 0.0, per_rad.k, 1.0), 0.0)
     return {
         "factors": f,
         "distance": dists,
-        "time_at_operating_voltage": theory.time_for_distance(dists, eta, t_ms, n_op),
+        "time_at_operating_voltage": t_at_u,
         "time_within_limits": t_lim[0],
         "time": times,
-        "distance_at_operating_voltage": theory.distance_in_time(times, eta, t_ms, n_op),
+        "distance_at_operating_voltage": d_at_u,
+        "inductance": inductive_move is not None,
         "distance_within_limits": d_lim[0],
         "operating_voltage": cand["voltage"],
         "voltage_limit": k_max * (1.0 + rho) * v["nominal_voltage"],

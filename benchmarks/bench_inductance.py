@@ -1,0 +1,79 @@
+"""Cost of solving the paper engine's moves with the winding inductance (``core/inductance.py``).
+
+Baseline: the same ``engine.evaluate`` with the inductance neglected (``candidates.INDUCTANCE_SOLVE_SHARE`` set
+to infinity for the run: no candidate is solved with ``L``).  With ``L``: the default (every candidate whose
+``L / R`` exceeds 0.1 % of the move time).  The voltage-drive examples without a mechanism; also the count of
+candidates solved with ``L`` and of free gears whose ratio is chosen again.
+
+CPU time (``time.process_time``), best of ``--repeat``; run it with ``taskset -c 0``.  Prints figures, asserts
+nothing, is never run by the tests.
+
+    python benchmarks/bench_inductance.py [--repeat 3]
+
+Measured on the 2-core development machine (shared with three other jobs, +-30 %), 2026-12-21, ``taskset -c 0``,
+best of 2, s per evaluate (CPU):
+
+==================================  ======  ======  ======  =========================================
+example                             with L  L = 0   ratio   solved with L / free ratios chosen again
+==================================  ======  ======  ======  =========================================
+pick_and_place                      1.82    0.316   5.7x    41957 / 154
+disk_drive_seek                     0.52    0.005   98x     2014 / 718
+direct_drive_table                  0.36    0.007   51x     277 / 0 (direct drive only)
+series_resistance_slow_move         0.77    0.019   41x     101 / 0
+==================================  ======  ======  ======  =========================================
+
+The inductive solver runs at about 3.6e4 moves/s (against 1.8e4/s before this change: the root iterations now
+work on the unconverged candidates only, ``es`` evaluates one damping branch where all share it, and each
+underdamped candidate continues in ``L`` over its own number of steps).  The paper's move is closed form, so
+the ratio is large where few candidates are evaluated; pick-and-place's 1.9 s is the case that matters.
+Next steps: fewer passes of the warm iteration on the ``L`` candidates, and a warm start of the switch instants
+from the previous pass.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+EXAMPLES = ("pick_and_place", "disk_drive_seek", "direct_drive_table", "series_resistance_slow_move")
+
+
+def main() -> None:
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from bench_axes_engine import _best  # CPU time, best of ``repeat``
+
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args()
+
+    from motorsel import move as mv
+    from motorsel.core import candidates, engine, inductance
+    from motorsel.core.candidates import build
+    from motorsel.selection import load_catalog
+
+    with tempfile.TemporaryDirectory() as tmp:
+        url = f"sqlite:///{tmp}/b.sqlite"
+        subprocess.run([sys.executable, "-m", "motorsel", "db", "seed", "--db", url], check=True, capture_output=True)
+        cat = load_catalog(url)
+        share = candidates.INDUCTANCE_SOLVE_SHARE
+        print("s per evaluate (CPU); baseline: the inductance neglected")
+        for name in EXAMPLES:
+            spec = mv.load_move(REPO / "data" / "examples" / f"{name}.toml").spec
+            c = build(spec, cat).params
+            n_l, n_g = inductance.selected(c).size, inductance.ratio_selected(c, spec).size
+            t_l = _best(lambda s=spec: engine.evaluate(s, cat), args.repeat)
+            candidates.INDUCTANCE_SOLVE_SHARE = float("inf")
+            try:
+                t_0 = _best(lambda s=spec: engine.evaluate(s, cat), args.repeat)
+            finally:
+                candidates.INDUCTANCE_SOLVE_SHARE = share
+            print(f"  {name:30s} with L {t_l:6.2f}  L = 0 {t_0:6.3f}  ({t_l / t_0:5.1f}x)  solved with L {n_l}, "
+                  f"ratio again {n_g}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,279 @@
+"""The paper engine's move with the winding inductance: the operating point, the free gear's ratio and the
+shortest move of the candidates whose electrical time constant ``L / R`` is a visible share of the move.
+
+:mod:`motorsel.core.moves.inductive` solves the time-optimal voltage-drive move with ``L`` (``+U, -U, +U``,
+two switches; ``docs/inductance.md``).  This module puts it where the paper's closed form stands in the
+engine: :func:`operating_point` returns the same quantities as :func:`motorsel.core.limits.operating_point`
+(so :func:`motorsel.core.limits.check` judges them against the same limits), :func:`free_ratio` chooses the
+free gear's ratio for the objective with ``L`` (a scan of ``ln G`` and golden-section steps), and
+:func:`shortest_time` the shortest move within every limit.
+
+Which candidates: those with ``Candidates.inductance > 0``, which :func:`motorsel.core.candidates.build` sets
+where the datasheet gives ``L`` and ``L / R`` exceeds :data:`SOLVE_SHARE` of the move time (below it the
+voltage changes by less than about 0.3 %, measured in ``tests/test_engine_inductance.py``, and the paper's
+move stands).
+
+Kept from the paper with ``L``: ``T_m``, ``tau_s``, the ``psi``'s and ``fit`` are the paper's normalised
+quantities of the same ratio (they have no meaning with ``L``); every physical quantity (voltage, currents,
+speed, torques, powers, heat) is the inductive move's.
+
+Pure: numpy and :mod:`motorsel.core` only; SI.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from motorsel.core import theory
+from motorsel.core.limits import LIMIT_RTOL, Candidates, check, voltage_scale_limit
+from motorsel.core.limits import operating_point as paper_point
+from motorsel.core.moves import inductive
+from motorsel.core.numerics import FloatArray
+from motorsel.core.spec import INDUCTANCE_SOLVE_SHARE as SOLVE_SHARE
+from motorsel.core.spec import MoveSpec
+
+_SCAN = 7  # ratios of the free gear's scan, over ln G0 -+ span (G0: the paper's ratio)
+_SPAN_PER_SHARE = 10.0  # span = 10 L / (R T), within [0.05, 1.5]: the optimum moves by at most 1.5 L / (R T)
+_SPAN_MIN, _SPAN_MAX = 0.05, 1.5  # (measured on the bundled examples: ln G by 0.36 at L / (R T) = 0.26)
+_TIME_ITER = 60
+
+RATIO_SHARE = 1e-2
+"""``L / R`` over the move time above which the free gear's ratio is chosen again with the inductance; below it
+the paper's ratio is kept (the optimum moves by less than ``1.5 L / (R T)`` in ``ln G``, and the objective is
+flat there: the paper's ratio costs it less than about 1e-4, measured in ``tests/test_engine_inductance.py``)."""
+
+
+def selected(c: Candidates) -> np.ndarray:
+    """Indices of the candidates whose move is solved with the inductance."""
+    return np.flatnonzero(c.inductance > 0.0)
+
+
+def ratio_selected(c: Candidates, move: MoveSpec) -> np.ndarray:
+    """Indices of the free gears whose ratio is chosen with the inductance (:data:`RATIO_SHARE`)."""
+    return np.flatnonzero(c.free & (c.inductance > RATIO_SHARE * move.move_time * c.resistance))
+
+
+def _motor_constants(c: Candidates) -> tuple[FloatArray, FloatArray]:
+    """``(k_t, k_e)``: the engine's ideal motor, ``k_t = Q_mo R / V_n``, ``k_e = V_n / N_m_inf``."""
+    return c.stall_torque * c.resistance / c.nominal_voltage, c.nominal_voltage / c.no_load_speed
+
+
+def solve(
+    c: Candidates, ratio: FloatArray, rho: FloatArray, move_time: FloatArray | float, distance: FloatArray | float,
+    move: MoveSpec, k_max: FloatArray | None = None,
+) -> inductive.InductiveResult:  # fmt: skip
+    """The inductive move of each candidate at gear ``ratio`` and series resistance ``rho`` (``R (1 + rho)`` in
+    the circuit, ``k`` relative to ``(1 + rho) V_n`` as in the paper engine)."""
+    kt, ke = _motor_constants(c)
+    onep = 1.0 + rho
+    j = c.inertia + move.load_inertia / (ratio * ratio)
+    return inductive.solve(onep * c.resistance, c.inductance, kt, j, ratio * np.asarray(distance, dtype=np.float64),
+                           move_time, onep * c.nominal_voltage, k_max=k_max, k_e=ke)  # fmt: skip
+
+
+def operating_point(
+    c: Candidates, ratio: FloatArray, rho: FloatArray, move_time: FloatArray | float, distance: FloatArray | float,
+    move: MoveSpec,
+) -> tuple[dict[str, FloatArray], np.ndarray]:  # fmt: skip
+    """Every quantity of :func:`motorsel.core.limits.operating_point` for the move with the inductance, and a bool
+    array: solved (elsewhere the paper's values, with ``L = 0``, are returned).
+
+    The physical quantities follow from the inductive move: voltage ``U = k (1 + rho) V_n``; the peak current
+    ``max |i|`` (continuous: no plug jump); the torque the gear transmits at that instant ``G (1 - eta) k_t
+    max|i|`` (the load's share of the motor torque at every instant, inertia only); the peak supply power ``U
+    max|i|``; the copper loss ``int R (1 + rho) i^2 dt``, of which the motor's share ``1 / (1 + rho)`` heats it.
+    """
+    ts = np.asarray(move_time, dtype=np.float64)
+    il = move.load_inertia
+    eta = theory.eta_from_gear(ratio, c.inertia, il)
+    ome = theory.one_minus_eta_from_gear(ratio, c.inertia, il)
+    op = paper_point(c, eta, ome, ratio, rho, ts, distance, move)
+    sol = solve(c, ratio, rho, ts, distance, move)
+    ok = sol.feasible
+    kt, _ = _motor_constants(c)
+    onep = 1.0 + rho
+    t = np.broadcast_to(ts, ok.shape)
+    k = sol.k
+    duty = 1.0 if move.dwell is None else t / (t + move.dwell)
+    p_in = sol.copper_loss / t  # the supply's net energy is all copper loss: both ends at rest
+    p_move = p_in / onep
+    diss = p_move * duty
+    x = -np.expm1(-t / c.winding_tau)
+    if move.dwell is None:
+        rise = p_move * c.winding_rth * x
+    else:
+        rise = (p_move - diss) * c.winding_rth * x + diss * c.winding_rth_total
+    stall = k * c.nominal_voltage / c.resistance
+    new = {
+        "voltage": sol.voltage,
+        "voltage_fraction": k,
+        "k2": k * k,
+        "stall_current": stall,
+        "peak_current": sol.peak_current,
+        "peak_speed": sol.peak_speed,
+        "peak_torque": ratio * ome * kt * sol.peak_current,
+        "input_power_stall": sol.voltage * stall,
+        "input_power_peak": sol.voltage * sol.peak_current,
+        "input_power_avg": p_in,
+        "motor_dissipation_avg": diss,
+        "gearhead_rms_torque": ratio * ome * kt * np.sqrt(np.maximum(diss, 0.0) / c.resistance),
+        "winding_temperature_rise": rise,
+        "required_rated_power": k * k * op["P_m"],
+        "p_move": p_move,
+    }
+    for key, val in new.items():
+        op[key] = np.where(ok, val, op[key])
+    return op, ok
+
+
+def _score(c: Candidates, op: dict[str, FloatArray], rho: FloatArray, move: MoveSpec, objective: str) -> FloatArray:
+    """What the free gear minimises with ``L``: ``ln k`` ("rated": the least voltage); for "peak" and "average"
+    ``ln`` of the peak supply power or the motor's heat where the voltage is within its limit, and above
+    every such value, by the excess, where it is not (the constrained optimum, as the paper engine's)."""
+    k = op["voltage_fraction"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if objective == "rated":
+            return np.log(k)
+        val = np.log(op["input_power_peak"] if objective == "peak" else op["motor_dissipation_avg"])
+        over = np.log(k / voltage_scale_limit(c, rho, move))
+    return np.where(over > LIMIT_RTOL, 1e3 + over, val)
+
+
+def _vertex(x: FloatArray, f: FloatArray) -> tuple[FloatArray, np.ndarray]:
+    """Per row of the evenly spaced grid ``x`` (n, m) with values ``f``: the vertex of the parabola through the
+    smallest value and its two neighbours (the best grid point where that is at an end, or not convex), and the
+    grid step."""
+    n, m = x.shape
+    rows = np.arange(n)
+    j = np.argmin(f, axis=1)
+    jc = np.clip(j, 1, m - 1 - 1)
+    fm, f0, fp = f[rows, jc - 1], f[rows, jc], f[rows, jc + 1]
+    h = x[:, 1] - x[:, 0]
+    with np.errstate(all="ignore"):
+        den = fm - 2.0 * f0 + fp
+        shift = 0.5 * h * (fm - fp) / den
+    ok = np.isfinite(shift) & (den > 0.0) & (np.abs(shift) <= h) & (j == jc)
+    return np.where(ok, x[rows, jc] + np.where(ok, shift, 0.0), x[rows, j]), h
+
+
+def free_ratio(c: Candidates, ratio0: FloatArray, rho: FloatArray, move: MoveSpec, objective: str,
+               guess: FloatArray | None = None) -> FloatArray:  # fmt: skip
+    """The free gear's ratio with the inductance for ``objective`` ("rated", "peak", "average", or "time": the
+    shortest move within every limit, from ``guess``, the shortest move without ``L`` at ``ratio0``): a scan of
+    :data:`_SCAN` ratios over ``ln ratio0 -+ span`` within ``[ratio_min, ratio_max]`` (``span`` grows with
+    ``L / (R T)``), the vertex of the parabola through the best three, a finer scan around it and its vertex.
+    ``ratio0`` is the paper's (``L = 0``) ratio; the result is the best ratio evaluated, so never worse than it.
+    """
+    n = len(c)
+
+    def score(lng: FloatArray) -> FloatArray:
+        """The objective at each row's ratios ``exp(lng)`` (n, m), in one solve."""
+        m = lng.shape[1]
+        rep = np.repeat(np.arange(n), m)
+        cc, rr = c.take(rep), rho[rep]
+        if objective == "time":
+            t, ok = shortest_time(cc, np.exp(lng.reshape(-1)), rr, move.distance, move, np.repeat(guess, m))
+            good = ok & (t > 0.0)
+            return np.where(good, np.log(np.where(good, t, 1.0)), np.inf).reshape(n, m)
+        op, ok = operating_point(cc, np.exp(lng.reshape(-1)), rr, move.move_time, move.distance, move)
+        return np.where(ok, _score(cc, op, rr, move, objective), np.inf).reshape(n, m)
+
+    return _search(c, ratio0, move, score)
+
+
+def _search(c: Candidates, ratio0: FloatArray, move: MoveSpec, score) -> FloatArray:
+    """The ratio minimising ``score`` (of ``ln G``, rows of candidates): see :func:`free_ratio`."""
+    n = len(c)
+    lo_b, hi_b = math.log(move.ratio_min), math.log(move.ratio_max)
+    x0 = np.log(ratio0)
+    span = np.clip(_SPAN_PER_SHARE * c.inductance / (c.resistance * move.move_time), _SPAN_MIN, _SPAN_MAX)
+    a = np.clip(x0 - span, lo_b, hi_b)
+    b = np.clip(x0 + span, lo_b, hi_b)
+    grid = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, _SCAN)[None, :]
+    s_grid = score(grid)
+    x1, h = _vertex(grid, s_grid)
+    fine = np.clip(x1[:, None] + h[:, None] * np.linspace(-0.5, 0.5, 5)[None, :], lo_b, hi_b)
+    s_fine = score(fine)
+    x2, _ = _vertex(fine, s_fine)
+    ends = np.stack([x0, x2], axis=1)
+    pts = np.concatenate([ends, grid, fine], axis=1)
+    vals = np.concatenate([score(ends), s_grid, s_fine], axis=1)
+    return np.exp(pts[np.arange(n), np.argmin(vals, axis=1)])
+
+
+def _log_usage(c: Candidates, ratio: FloatArray, rho: FloatArray, t: FloatArray, distance: FloatArray,
+               move: MoveSpec) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
+    """``ln`` of the largest value/limit ratio of the move in ``t`` with the inductance (``<= 0``: within every
+    limit), and whether it was solved."""
+    op, ok = operating_point(c, ratio, rho, t, distance, move)
+    _, margin = check(c, op, rho, move)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.log(np.maximum(1.0 - margin, 1e-300))
+    # the overdrive rule (k <= 1 on an unchecked winding) is a limit on k too
+    od = np.where(np.isfinite(c.winding_limit), -np.inf, np.log(np.maximum(op["voltage_fraction"], 1e-300)))
+    return np.maximum(f, od), ok
+
+
+def shortest_time(c: Candidates, ratio: FloatArray, rho: FloatArray, distance: FloatArray | float, move: MoveSpec,
+                  guess: FloatArray) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
+    """The shortest move [s] over ``distance`` within every limit of ``move``, with the inductance, at the fixed
+    ``ratio`` and ``rho``; and whether it was solved (elsewhere 0).
+
+    Each limit's value falls as the move gets slower (as in :mod:`motorsel.core.shortest`; tested on a grid of
+    times), so the answer is the root of the largest ``ln(value / limit)`` in ``ln T``: bracketed from ``guess``
+    (the shortest move without ``L``, which ``L`` shifts by about ``L / R``) by steps that double, then the
+    Illinois method.
+    """
+    n = len(c)
+    dist = np.broadcast_to(np.asarray(distance, dtype=np.float64), (n,)).copy()
+    good = np.isfinite(guess) & (guess > 0.0)
+    x0 = np.log(np.where(good, guess, 1.0))
+    f0, ok = _log_usage(c, ratio, rho, np.exp(x0), dist, move)
+    good &= ok
+    out = np.where(good & (np.abs(f0) <= 1e-10), np.exp(x0), 0.0)
+    act = np.flatnonzero(good & (np.abs(f0) > 1e-10))
+    if act.size == 0:
+        return out, good
+    sub, g, r, d = c.take(act), ratio[act], rho[act], dist[act]
+    up = f0[act] > 0.0  # too fast: the root lies above the guess
+    step = np.maximum(2.0 * c.inductance[act] / (c.resistance[act] * np.exp(x0[act])), 1e-3)
+    x_in, f_in = x0[act].copy(), f0[act].copy()  # the end on the guess's side
+    x_out, f_out = x_in.copy(), f_in.copy()  # the far end, moved out until the sign changes
+    ok_a = np.ones(act.size, dtype=bool)
+    for _ in range(_TIME_ITER):
+        i = np.flatnonzero(ok_a & ((f_out > 0.0) == up))
+        if i.size == 0:
+            break
+        x_in[i], f_in[i] = x_out[i], f_out[i]
+        x_out[i] = x_out[i] + np.where(up[i], step[i], -step[i])
+        step[i] *= 2.0
+        f_out[i], oki = _log_usage(sub.take(i), g[i], r[i], np.exp(x_out[i]), d[i], move)
+        ok_a[i] &= oki
+    ok_a &= (f_out > 0.0) != up
+    x_lo, fl = np.where(up, x_in, x_out), np.where(up, f_in, f_out)  # infeasible end (f > 0)
+    x_hi, fh = np.where(up, x_out, x_in), np.where(up, f_out, f_in)  # feasible end (f <= 0)
+    side = np.zeros(act.size, dtype=np.int64)
+    fin = ~ok_a | (fh >= -1e-10)
+    for _ in range(_TIME_ITER):  # Illinois: keeps the feasible end x_hi
+        i = np.flatnonzero(~fin)
+        if i.size == 0:
+            break
+        xm = (x_lo[i] * fh[i] - x_hi[i] * fl[i]) / (fh[i] - fl[i])
+        xm = np.where(np.isfinite(xm) & (xm > x_lo[i]) & (xm < x_hi[i]), xm, 0.5 * (x_lo[i] + x_hi[i]))
+        fm, oki = _log_usage(sub.take(i), g[i], r[i], np.exp(xm), d[i], move)
+        ok_a[i] &= oki
+        feas = fm <= 0.0
+        x_hi[i], x_lo[i] = np.where(feas, xm, x_hi[i]), np.where(feas, x_lo[i], xm)
+        fh[i] = np.where(feas, fm, np.where(side[i] == -1, 0.5 * fh[i], fh[i]))
+        fl[i] = np.where(feas, np.where(side[i] == 1, 0.5 * fl[i], fl[i]), fm)
+        side[i] = np.where(feas, 1, -1)
+        fin[i] |= ~oki | (feas & (fm >= -1e-10)) | (x_hi[i] - x_lo[i] <= 1e-12)
+    out[act] = np.where(ok_a, np.exp(x_hi), 0.0)
+    good[act] &= ok_a
+    return out, good
+
+
+__all__ = ["RATIO_SHARE", "SOLVE_SHARE", "free_ratio", "operating_point", "ratio_selected", "selected", "shortest_time",
+           "solve"]
