@@ -1,7 +1,8 @@
 """Load the catalogue from the database into the engine's numpy arrays (:class:`CatalogArrays`).
 
-Plain SQL selects straight into numpy: the ~2,500 gearheads are read once and the ~60,000 compatibility
-pairs as two integer columns, then the pair arrays are built by numpy indexing (no ORM objects).
+Plain SQL selects straight into numpy, one query per table: the ~1,000 motors and ~2,900 gearheads row by
+row, the ~85,000 compatibility pairs as one text cell (SQLite, PostgreSQL) parsed by numpy; then the pair
+arrays are built by numpy indexing (no ORM objects).
 """
 
 from __future__ import annotations
@@ -19,9 +20,7 @@ if TYPE_CHECKING:
 _MOTOR_TEXT = ("vendor", "part_number", "name", "kind")
 _GH_TEXT = ("vendor", "part_number", "kind")
 # The float columns read are exactly the arrays' float fields (one list to keep, not two).
-_MOTOR_FLOAT = tuple(
-    f.name for f in dataclasses.fields(MotorArrays) if f.name not in ("id", *_MOTOR_TEXT, "flagged")
-)
+_MOTOR_FLOAT = tuple(f.name for f in dataclasses.fields(MotorArrays) if f.name not in ("id", *_MOTOR_TEXT, "flagged"))
 _GH_FLOAT = tuple(
     f.name for f in dataclasses.fields(GearheadPairArrays) if f.name not in ("motor_index", "gearhead_id", *_GH_TEXT)
 )
@@ -44,6 +43,32 @@ def _texts(rows: list[tuple], start: int, n: int) -> list[np.ndarray]:
         col[:] = [("" if r[start + j] is None else r[start + j]) for r in rows]
         out.append(col)
     return out
+
+
+# The compatibility table as one text cell "m,g,m,g,...": one row instead of ~85,000 (a DBAPI row costs about
+# 0.6 us to fetch and another 0.2 us to turn into numpy; the text is parsed by numpy in C).  Other dialects
+# fetch the rows.
+_PAIRS_AGGREGATE = {
+    "sqlite": "group_concat(CAST(motor_id AS TEXT) || ',' || CAST(gearhead_id AS TEXT), ',')",
+    "postgresql": "string_agg(CAST(motor_id AS TEXT) || ',' || CAST(gearhead_id AS TEXT), ',')",
+}
+
+
+def _pair_ids(cur, dialect: str) -> np.ndarray:
+    """The (motor_id, gearhead_id) rows of ``compatibility`` as an ``(n, 2)`` int64 array, sorted by motor id,
+    then gearhead id."""
+    agg = _PAIRS_AGGREGATE.get(dialect)
+    if agg is None:
+        cur.execute("SELECT motor_id, gearhead_id FROM compatibility ORDER BY motor_id, gearhead_id")
+        rows = cur.fetchall()
+        return np.array(rows, dtype=np.int64).reshape(len(rows), 2)
+    cur.execute(f"SELECT count(*), {agg} FROM compatibility")
+    n, text = cur.fetchone()
+    ids = np.fromstring(text or "", dtype=np.int64, sep=",") if n else np.empty(0, dtype=np.int64)
+    if ids.size != 2 * n:  # pragma: no cover - an id that is not an integer cannot be stored
+        raise ValueError(f"compatibility: read {ids.size} ids for {n} pairs")
+    pairs = ids.reshape(n, 2)
+    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
 
 
 def load_catalog(engine: Engine, *, vendors: list[str] | None = None, include_flagged: bool = True) -> CatalogArrays:
@@ -81,8 +106,7 @@ def load_catalog(engine: Engine, *, vendors: list[str] | None = None, include_fl
         mrows = cur.fetchall()
         cur.execute("SELECT id, " + ", ".join((*_GH_TEXT, *_GH_FLOAT)) + " FROM gearheads ORDER BY id")
         grows = cur.fetchall()
-        cur.execute("SELECT motor_id, gearhead_id FROM compatibility ORDER BY motor_id, gearhead_id")
-        prow = cur.fetchall()
+        pairs_arr = _pair_ids(cur, engine.dialect.name)
         cur.close()
     finally:
         raw.close()
@@ -103,11 +127,7 @@ def load_catalog(engine: Engine, *, vendors: list[str] | None = None, include_fl
     gh_id = np.fromiter((r[0] for r in grows), dtype=np.int64, count=len(grows))
     gh_text = _texts(grows, 1, len(_GH_TEXT))
     gh_float = _floats(grows, 1 + len(_GH_TEXT), len(_GH_FLOAT))
-    if prow:
-        pairs_arr = np.array(prow, dtype=np.int64)
-        p_motor, p_gh = pairs_arr[:, 0], pairs_arr[:, 1]
-    else:
-        p_motor = p_gh = np.empty(0, dtype=np.int64)
+    p_motor, p_gh = pairs_arr[:, 0], pairs_arr[:, 1]
     # keep the pairs whose motor was loaded (vendor / flagged filters)
     m_pos = np.searchsorted(motor_id, p_motor)
     m_pos_c = np.minimum(m_pos, max(len(motor_id) - 1, 0))

@@ -60,15 +60,29 @@ def public_url(url: URL | str) -> str:
 
 
 def read_stamp(engine: Engine) -> CatalogStamp:
-    """The :class:`CatalogStamp` of a catalogue database."""
-    from sqlalchemy import select
+    """The :class:`CatalogStamp` of a catalogue database.
 
-    from motorsel.catalog.models import ImportBatch, Motor
+    Two Core selects on lightweight ``table()`` clauses naming only the columns read, with the ORM models'
+    types (``imported_at`` is a ``DateTime``, so SQLite's text comes back as a datetime): importing
+    :mod:`motorsel.catalog.models` would import the ORM (about 0.07 s), which ``rank`` needs nowhere else.
+    ``tests/test_stamp_core.py`` checks the columns against the models.
+    """
+    from sqlalchemy import DateTime, Integer, String, column, select, table
 
-    b = ImportBatch
+    b = table(
+        "import_batches",
+        column("id", Integer),
+        column("file_name", String),
+        column("sha256", String),
+        column("table_kind", String),
+        column("imported_at", DateTime(timezone=True)),
+    )
+    m = table("motors", column("id", Integer), column("price_currency", String))
     with engine.connect() as conn:
-        rows = conn.execute(select(b.id, b.file_name, b.sha256, b.table_kind, b.imported_at).order_by(b.id)).all()
-        cur = conn.execute(select(Motor.id, Motor.price_currency).where(Motor.price_currency.is_not(None))).all()
+        rows = conn.execute(
+            select(b.c.id, b.c.file_name, b.c.sha256, b.c.table_kind, b.c.imported_at).order_by(b.c.id)
+        ).all()
+        cur = conn.execute(select(m.c.id, m.c.price_currency).where(m.c.price_currency.is_not(None))).all()
     files = tuple(
         ImportedFile(int(i), str(name), str(sha), str(kind), at.isoformat() if at is not None else None)
         for i, name, sha, kind, at in rows
