@@ -183,7 +183,8 @@ def test_cli_json_of_every_example_matches_a_rank_on_the_orm_catalogue(
 
 
 def test_a_rank_process_imports_only_what_it_needs(bundled_db_url: str) -> None:  # noqa: F811
-    """``-X importtime`` of a real ``python -m motorsel rank``: no ORM, Alembic, SciPy, pint, pandas, matplotlib."""
+    """``-X importtime`` of a real ``python -m motorsel rank``: no ORM, Alembic, SciPy, pint, pandas, matplotlib or
+    pydantic."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     proc = subprocess.run(
         [sys.executable, "-X", "importtime", "-m", "motorsel", "rank", str(EXAMPLES[0]), "--db", bundled_db_url],
@@ -196,5 +197,14 @@ def test_a_rank_process_imports_only_what_it_needs(bundled_db_url: str) -> None:
     assert proc.returncode == 0, proc.stderr[-2000:]
     imported = {line.rsplit("|", 1)[1].strip() for line in proc.stderr.splitlines() if line.startswith("import time:")}
     assert {"numpy", "sqlalchemy", "motorsel.core.engine"} <= imported  # the check reads the list it means to
-    unneeded = ("sqlalchemy.orm", "motorsel.catalog.models", "alembic", "scipy", "pint", "pandas", "matplotlib")
+    unneeded = (
+        "sqlalchemy.orm",
+        "motorsel.catalog.models",
+        "alembic",
+        "scipy",
+        "pint",
+        "pandas",
+        "matplotlib",
+        "pydantic",
+    )
     assert sorted(m for m in imported if m.split(".")[0] in unneeded or m in unneeded) == []

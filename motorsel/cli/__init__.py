@@ -10,9 +10,10 @@ import typer
 
 from motorsel import __version__
 from motorsel.cli import catalog, db, explain, importcmd, paper, rank
-from motorsel.cli._common import reflow_help, show_flags_as_flags
+from motorsel.cli._common import coerce_without_pydantic, reflow_help, show_flags_as_flags
 
 show_flags_as_flags()
+coerce_without_pydantic()
 
 app = typer.Typer(
     name="motorsel",

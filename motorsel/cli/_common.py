@@ -112,6 +112,70 @@ def show_flags_as_flags() -> None:
     TyperOption.display_type_rich = display_type_rich  # type: ignore[method-assign]
 
 
+def coerce_without_pydantic() -> None:
+    """Let typer take a value that needs no conversion without building a pydantic coercer for it.
+
+    Typer 0.2x builds a pydantic ``TypeAdapter`` for every parameter it processes, whatever the value: it
+    imports pydantic (about 0.07 s) and builds one adapter per option (about 1 ms each).  For most values
+    the adapter has nothing to do, and these are answered here exactly as typer's adapter would answer them:
+
+    - None (an option left out; the group's own ``--help`` under every subcommand): typer's
+      ``RuntimeParam.coerce`` returns None (``()`` for a multiple option) before it uses the adapter;
+    - a ``str`` value of a ``str`` parameter: typer's ``_parse_cli_str`` and pydantic's ``str`` return it;
+    - an ``int`` / ``float`` value of that very type (a default) for a parameter without min/max: pydantic
+      returns it;
+    - a ``str`` value of a ``Path`` parameter (no ``path_type``): typer's adapter makes it a ``Path`` with
+      pydantic and hands it to typer's ``coerce_cli_path`` (the exists / file / dir checks); here it is made
+      a ``Path`` with ``Path(value)`` and handed to the same function.
+
+    Anything else (a number typed on the command line, choices, lists, files, parsers) goes to typer's own
+    coercer, built at its first use.  This wraps ``_TyperParameter.get_runtime_param`` (its only caller is
+    ``process_value``); ``tests/test_cli_coercion.py`` compares the answers with typer's.  Guarded like
+    :func:`show_flags_as_flags`: a typer without these names is left as it is, and a second call does nothing.
+    """
+    try:
+        from pathlib import Path
+
+        from typer._param_types import coerce_cli_path
+        from typer.core import _TyperParameter
+    except ImportError:  # pragma: no cover - another typer: its own coercion is used
+        return
+    original = getattr(_TyperParameter, "get_runtime_param", None)
+    if original is None or getattr(original, "_motorsel_light", False):
+        return
+
+    class Light:
+        """The answer for values that need no conversion; typer's coercer for the others."""
+
+        __slots__ = ("owner",)
+
+        def __init__(self, owner: Any) -> None:
+            self.owner = owner
+
+        def coerce(self, value: Any, param: Any, ctx: Any) -> Any:
+            multiple = param.multiple or param.nargs == -1
+            if not multiple:
+                if value is None:
+                    return None  # what typer's RuntimeParam.coerce returns for None
+                desc = param.type_descriptor
+                kind, info = desc.validation_annotation, desc.parameter_info
+                if info.parser is None and type(value) is kind:
+                    if kind is str:
+                        return value
+                    if kind in (int, float) and info.min is None and info.max is None:
+                        return value
+                if kind is Path and info.parser is None and info.path_type is None and type(value) is str:
+                    return coerce_cli_path(Path(value), info, path_type=Path, param=param, ctx=ctx)
+            return original(self.owner).coerce(value, param=param, ctx=ctx)
+
+    def get_runtime_param(self: Any) -> Any:
+        built = getattr(self, "_runtime_param", None)
+        return built if built is not None else Light(self)
+
+    get_runtime_param._motorsel_light = True  # type: ignore[attr-defined]
+    _TyperParameter.get_runtime_param = get_runtime_param  # type: ignore[method-assign]
+
+
 def load_options(
     time: str | None = None, distance: str | None = None, inertia: str | None = None, mass: str | None = None
 ) -> dict[str, str]:
