@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from catalog_db_helpers import backend_params, ec90, gearhead, make_url_for, motor, parsed
 from selection_helpers import bundled_db_url  # noqa: F401
 from typer.testing import CliRunner
 
@@ -147,6 +148,34 @@ def _plain(obj: Any) -> Any:
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
+
+
+@pytest.mark.parametrize("backend", backend_params())
+def test_loader_and_stamp_on_each_backend(backend: str, tmp_path: Path) -> None:
+    """SQLite and PostgreSQL (its own aggregate, ``string_agg``): the same arrays and stamp as the ORM reads; a
+    compatibility row that lists its gearheads out of order (G4 before G2) comes back sorted by gearhead id."""
+    from motorsel.catalog import db
+    from motorsel.catalog.records import CompatRecord
+    from motorsel.catalog.store import store_parsed
+
+    url, cleanup = make_url_for(backend, tmp_path)
+    try:
+        engine = db.make_engine(url)
+        db.ensure_schema(engine)
+        motors = [ec90(line=2), motor("B1", vendor="FAULHABER", key="FH_B1", line=3, nominal_voltage=12.0)]
+        store_parsed(engine, parsed("m.csv", "motor", motors))
+        gears = [gearhead(f"G{r}", key=f"FH_G{r}", vendor="FAULHABER", line=r, ratio=float(r)) for r in (2, 3, 4)]
+        store_parsed(engine, parsed("g.csv", "gearhead", gears))
+        store_parsed(engine, parsed("c.csv", "compatibility", compat=[CompatRecord(2, "FH_B1", ["FH_G4", "FH_G2"])]))
+        loaded, stamp = load_catalog(engine), read_stamp(engine)
+        engine.dispose()
+        assert len(loaded.pairs.motor_index) == 2 and list(loaded.pairs.ratio) == [2.0, 4.0]
+        expected = _orm_arrays(url)
+        _same_arrays(loaded.motors, expected.motors)
+        _same_arrays(loaded.pairs, expected.pairs)
+        assert stamp == _orm_stamp(url) and len(stamp.files) == 3
+    finally:
+        cleanup()
 
 
 def _close(got: Any, want: Any, where: str = "") -> None:
