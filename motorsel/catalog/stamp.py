@@ -65,7 +65,7 @@ def read_stamp(engine: Engine) -> CatalogStamp:
     Two Core selects on lightweight ``table()`` clauses naming only the columns read, with the ORM models'
     types (``imported_at`` is a ``DateTime``, so SQLite's text comes back as a datetime): importing
     :mod:`motorsel.catalog.models` would import the ORM (about 0.07 s), which ``rank`` needs nowhere else.
-    ``tests/test_stamp_core.py`` checks the columns against the models.
+    ``tests/test_startup.py`` compares the stamp with the one read through the models.
     """
     from sqlalchemy import DateTime, Integer, String, column, select, table
 
