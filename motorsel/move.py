@@ -13,7 +13,7 @@ is required)::
     [mechanism]                 # optional: kind = "ball_screw", lead = "10 mm", ... (see motorsel.move_mechanism)
 
     [coupling]
-    kinds = ["gear", "gearhead", "direct"]   # which candidates to build (default: all three)
+    kinds = ["gearhead", "direct"]   # which couplings to rank (default: these; "gear" adds the ideal gear)
     ratio = [1, 300]                         # allowed ratio range of the ideal free gear ("gear")
     gear_losses = true                       # with an axis: gearhead efficiency and motor friction on
 
@@ -38,6 +38,8 @@ is required)::
     [rank]
     objective = "rated"         # rated | peak | average | time | mass | price
     top = 15                    # how many to show (0 = all)
+    margin = 0.1                # headroom every checked limit keeps, (limit - value) / limit (default 0.1)
+    allow_unchecked = false     # rank candidates with limits not checked among the checked ones
 
 Every quantity is a string with a unit (parsed by :mod:`motorsel.units`): a bare number (``time = 60``,
 ``dwell = "140"``) is an error naming the unit it needs, except for plain numbers (efficiencies, friction
@@ -69,6 +71,7 @@ from motorsel.move_values import (
     boolean,
     key_lines,
     parse_drive_mode,
+    parse_margin,
     parse_profile,
     parse_winding_temperature,
     positive,
@@ -86,7 +89,7 @@ __all__ = [  # check_filter and MAX_MOVE_FILE_BYTES live in move_checks and are 
     "override",
     "parse_ambient", "parse_drive_mode", "parse_dwell", "parse_gear_ratio", "parse_kinds", "parse_limit", "parse_move",
     "parse_move_text", "parse_nonnegative_quantity", "parse_objective", "parse_positive_quantity",
-    "parse_ratio_range", "parse_series_resistance", "parse_top",
+    "parse_margin", "parse_ratio_range", "parse_series_resistance", "parse_top",
 ]  # fmt: skip
 
 #: The valid tables and keys of a move file (order = the order shown in messages).
@@ -98,7 +101,7 @@ SCHEMA: dict[str, tuple[str, ...]] = {
     "profile": ("kind", "accel_fraction", "jerk_fraction"),
     "duty": ("dwell", "ambient", "winding_temperature"),
     "filter": ("vendor", "kind", "gearhead_kind", "max_mass", "max_price", "include_flagged"),
-    "rank": ("objective", "top"),
+    "rank": ("objective", "top", "margin", "allow_unchecked"),
 }
 _EXAMPLE = {
     "inertia": 'inertia = "1.2 kg*cm^2"',
@@ -106,6 +109,12 @@ _EXAMPLE = {
     "time": 'time = "60 ms"',
 }
 DEFAULT_TOP = 15
+#: The default ``[rank] margin``: 10 % headroom on every checked limit.  The ratings it applies to are already
+#: derated for the ambient and the warm winding, so it covers the datasheet's tolerances and what the model
+#: leaves out (``docs/move-file.md``, "[rank]").
+DEFAULT_MARGIN = 0.1
+#: The options of :func:`override` that are :class:`MoveRequest` settings (not MoveSpec or filter fields).
+REQUEST_OPTIONS = ("top", "margin", "allow_unchecked", "expand", "ideal_rows")
 
 
 @dataclass(frozen=True)
@@ -168,6 +177,18 @@ class MoveRequest:
     notes : tuple of str
         What a user should hear about: the command line's ``[load]`` values in place of the file's, and
         defaults the move file relies on (e.g. a lead screw's back efficiency taken equal to its forward one).
+    margin : float
+        The headroom ``(limit - value) / limit`` every checked limit must keep (``[rank] margin``, ``--margin``);
+        a candidate within every limit but not this headroom is rejected (:data:`DEFAULT_MARGIN`).
+    allow_unchecked : bool
+        Rank candidates with limits not checked among the fully checked ones (``[rank] allow_unchecked``,
+        ``--allow-unchecked``); by default they come after them.
+    expand : bool
+        List every coupling of a motor as its own row (``--expand``); by default one row per motor.
+    ideal_rows : bool
+        List the ideal gear as rows: True when the user asked for it, ``"gear"`` in ``[coupling] kinds`` or
+        ``--kinds`` (or a MoveSpec whose ``kinds`` differ from the default and hold ``"gear"``).  The ideal
+        gear is evaluated always: its ratio is each motor's ``required_ratio``.
     """
 
     spec: MoveSpec
@@ -177,6 +198,10 @@ class MoveRequest:
     inputs: Mapping[str, Any] = field(default_factory=dict)
     origins: Mapping[str, str] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
+    margin: float = DEFAULT_MARGIN
+    allow_unchecked: bool = False
+    expand: bool = False
+    ideal_rows: bool = False
 
 
 # --------------------------------------------------------------------------------------------------
@@ -309,6 +334,9 @@ def parse_move(
     if "include_flagged" in filt:
         kw["include_flagged"] = boolean(filt["include_flagged"], ctx.where("filter", "include_flagged"))
     top = parse_top(rank["top"], ctx.where("rank", "top")) if "top" in rank else DEFAULT_TOP
+    margin = parse_margin(rank["margin"], ctx.where("rank", "margin")) if "margin" in rank else DEFAULT_MARGIN
+    allow_unchecked = boolean(rank["allow_unchecked"], ctx.where("rank", "allow_unchecked")) if (
+        "allow_unchecked" in rank) else False  # fmt: skip
 
     catalog_filter = CatalogFilter(
         vendors=strings(filt["vendor"], ctx.where("filter", "vendor")) if "vendor" in filt else (),
@@ -330,28 +358,33 @@ def parse_move(
     origins.update({f"load.{key}": LOAD_OPTIONS[key] for key in replaced})
     return MoveRequest(
         spec=MoveSpec(**kw), filter=catalog_filter, top=top, source=source, inputs=inputs, origins=origins,
-        notes=(*replaced.values(), *axis.notes),
+        notes=(*replaced.values(), *axis.notes), margin=margin, allow_unchecked=allow_unchecked,
+        ideal_rows="gear" in kw.get("kinds", ()),
     )
 
 
 def override(request: MoveRequest, *, origins: Mapping[str, str] | None = None, **options: Any) -> MoveRequest:
     """Apply command-line overrides (already parsed, SI) to a request; ``None`` values are ignored.
 
-    Keys are :class:`MoveSpec` field names, ``top``, or :class:`CatalogFilter` field names; ``origins`` names
+    Keys are :class:`MoveSpec` field names, :class:`CatalogFilter` field names, or the request's own settings
+    :data:`REQUEST_OPTIONS` (``top``, ``margin``, ``allow_unchecked``, ``expand``, ``ideal_rows``); ``kinds``
+    given here is asked for explicitly, so the ideal gear is listed when it holds ``"gear"``.  ``origins`` names
     where overridden filter lists came from (``{"vendors": "--vendor"}``), for :func:`check_filter`.
     """
     spec_kw = {k: v for k, v in options.items() if v is not None and k in _SPEC_FIELDS}
     filt_kw = {k: v for k, v in options.items() if v is not None and k in _FILTER_FIELDS}
-    unknown = set(options) - _SPEC_FIELDS - _FILTER_FIELDS - {"top"}
+    own = {k: v for k, v in options.items() if v is not None and k in REQUEST_OPTIONS}
+    unknown = set(options) - _SPEC_FIELDS - _FILTER_FIELDS - set(REQUEST_OPTIONS)
     if unknown:
         raise TypeError(f"unknown override(s): {sorted(unknown)}")
-    top = options.get("top")
+    if "kinds" in spec_kw and "ideal_rows" not in own:
+        own["ideal_rows"] = "gear" in spec_kw["kinds"]
     return dataclasses.replace(
         request,
         spec=dataclasses.replace(request.spec, **spec_kw),
         filter=dataclasses.replace(request.filter, **filt_kw),
-        top=request.top if top is None else top,
         origins={**request.origins, **(origins or {})},
+        **own,
     )
 
 

@@ -220,6 +220,23 @@ def example(dimension: str) -> str:
     }.get(dimension, "1")
 
 
+#: ``[rank] margin`` / ``--margin``: the headroom every checked limit must keep, ``(limit - value) / limit``;
+#: accepted ``0 <= margin < 1`` (a plain number or per cent, ``"10 %"``).
+MARGIN_RANGE: tuple[float, float] = (0.0, 1.0)
+
+
+def parse_margin(value: Any, where: str) -> float:
+    """The required headroom in :data:`MARGIN_RANGE` (``0 <= margin < 1``): ``0.1``, ``"0.1"`` or ``"10 %"``."""
+    lo, hi = MARGIN_RANGE
+    x = quantity(value, "dimensionless", where)
+    if not lo <= x < hi:
+        raise MoveFileError(
+            f"{where} = {shown(value)}: must be >= {lo:g} and < {hi:g} (the headroom (limit - value) / limit each "
+            'checked limit keeps, e.g. 0.1 or "10 %")'
+        )
+    return x
+
+
 def boolean(value: Any, where: str) -> bool:
     """``true`` or ``false`` (nothing else: not ``"yes"``, not 1)."""
     if not isinstance(value, bool):

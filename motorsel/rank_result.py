@@ -8,6 +8,7 @@ arrays) and the keys and SI units of its rows.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ import numpy as np
 from motorsel.core import engine as eng
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.move import MoveRequest
+from motorsel.rank_screen import MARGIN, MARGIN_TEXT, Groups, groups, listed
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -78,6 +80,10 @@ CANDIDATE_KEYS: tuple[tuple[str, str], ...] = (
     ("mass", "kg"),
     ("price", ""),
     ("price_currency", ""),
+    ("required_ratio", ""),
+    ("motor_rank", ""),
+    ("best_of_motor", ""),
+    ("more_couplings", ""),
 )
 #: Extra columns of :meth:`RankResult.to_dataframe` not in the JSON candidates: none since every column is in the
 #: JSON (kept for callers of the name).
@@ -149,6 +155,10 @@ _FLOAT_KEYS = tuple(
         "binding_limit",
         "price_currency",
         "gearhead_input_speed",
+        "required_ratio",
+        "motor_rank",
+        "best_of_motor",
+        "more_couplings",
     }
 )
 
@@ -162,7 +172,9 @@ _LIMIT_WORDS: dict[int, tuple[str, str, float]] = {
     eng.THERMAL: ("average motor dissipation", "W", 1.0),
     eng.WINDING: ("winding temperature rise", "K", 1.0),
 }
-_BITS: tuple[int, ...] = tuple(sorted(eng.REASON_TEXT))
+#: Every reason bit's label: the engine's and the ranking's own margin rejection.
+REASON_TEXT: dict[int, str] = {**eng.REASON_TEXT, MARGIN: MARGIN_TEXT}
+_BITS: tuple[int, ...] = tuple(sorted(REASON_TEXT))
 #: The limits with a headroom (value and limit in :data:`motorsel.core.engine.REASON_ARRAYS`) and the names
 #: ``binding_limit`` gives them.
 LIMIT_NAMES: dict[int, str] = {b: _LIMIT_WORDS[b][0] for b in eng.REASON_ARRAYS}
@@ -231,8 +243,23 @@ class RankResult:
 
     @property
     def feasible(self) -> int:
-        """Number of feasible candidates."""
-        return int(np.count_nonzero(self.engine.feasible))
+        """Number of feasible candidates of the couplings ranked as rows (the ideal gear only when asked for)."""
+        return int(np.count_nonzero(self.engine.feasible & self._listed))
+
+    @functools.cached_property
+    def _listed(self) -> np.ndarray:
+        return listed(self.request, self.engine)
+
+    @functools.cached_property
+    def groups(self) -> Groups:
+        """The ranking by motor (:func:`motorsel.rank_screen.groups`): each candidate's motor rank, whether it
+        is its motor's best coupling, the count of the motor's other feasible couplings, the required ratio."""
+        return groups(self.engine, len(self.catalog.motors))
+
+    @property
+    def motors_ranked(self) -> int:
+        """Number of motors with at least one feasible listed coupling."""
+        return len(self.groups.heads)
 
     @property
     def load_power(self) -> float:
@@ -250,25 +277,25 @@ class RankResult:
             Reason label (:data:`motorsel.core.engine.REASON_TEXT`) -> count, most frequent first; only
             reasons that occurred.
         """
-        return self._count_bits(self.engine.reasons)
+        return self._count_bits(self.engine.reasons[self._listed])
 
     def unchecked_by_reason(self) -> dict[str, int]:
         """How many candidates had each check left unchecked because the catalogue lacks its data."""
-        return self._count_bits(self.engine.unchecked)
+        return self._count_bits(self.engine.unchecked[self._listed])
 
     def _count_bits(self, masks: np.ndarray) -> dict[str, int]:
-        counts = {eng.REASON_TEXT[b]: int(np.count_nonzero(masks & np.uint32(b))) for b in _BITS}
+        counts = {REASON_TEXT[b]: int(np.count_nonzero(masks & np.uint32(b))) for b in _BITS}
         return dict(sorted(((k, v) for k, v in counts.items() if v), key=lambda kv: (-kv[1], kv[0])))
 
     # ---- which rows ---------------------------------------------------------------------------
     def indices(self, top: int | None = None) -> np.ndarray:
-        """Candidate indices in display order: feasible best first, then (with ``include_infeasible``) the
-        rejected ones, closest to feasible (largest margin) first; cut to ``top`` (default
-        :attr:`top`; 0 = all)."""
+        """Candidate indices in display order: feasible best first -- by default one per motor, its best
+        coupling (``request.expand``: every coupling) -- then (with ``include_infeasible``) the rejected ones,
+        closest to feasible (largest margin) first; cut to ``top`` (default :attr:`top`; 0 = all)."""
         r = self.engine
-        idx = np.asarray(r.order, dtype=np.int64)
+        idx = np.asarray(r.order if self.request.expand else self.groups.heads, dtype=np.int64)
         if self.include_infeasible:
-            bad = np.flatnonzero(~r.feasible)
+            bad = np.flatnonzero(~r.feasible & self._listed)
             hard = (r.reasons[bad] & np.uint32(eng.BAD_DATA | eng.FLAGGED)) != 0
             key = np.where(hard, -np.inf, np.nan_to_num(r.margin[bad], nan=-np.inf))
             bad = bad[np.lexsort((bad, -key))]
@@ -276,10 +303,24 @@ class RankResult:
         n = self.top if top is None else top
         return idx if n == 0 else idx[:n]
 
+    def member_indices(self, top: int | None = None) -> np.ndarray:
+        """The candidates of the JSON and the exports: the rows of :meth:`indices` and, when grouped by motor,
+        every other feasible coupling of each motor shown, after its best (``best_of_motor`` False)."""
+        idx = self.indices(top)
+        if self.request.expand:
+            return idx
+        r = self.engine
+        order = np.asarray(r.order, dtype=np.int64)
+        heads = idx[r.feasible[idx]]
+        where = {int(m): k for k, m in enumerate(r.motor_index[heads])}
+        place = np.array([where.get(int(m), -1) for m in r.motor_index[order]], dtype=np.int64)
+        members = order[place >= 0][np.argsort(place[place >= 0], kind="stable")]
+        return np.concatenate([members, idx[~r.feasible[idx]]])
+
     @property
     def candidates(self) -> list[dict[str, Any]]:
-        """The listed candidates (see :meth:`indices`) as dicts with exactly the JSON keys, SI."""
-        return self._records(self.indices(), extra=False)
+        """The listed candidates (see :meth:`member_indices`) as dicts with exactly the JSON keys, SI."""
+        return self._records(self.member_indices(), extra=False)
 
     def candidate(self, i: int) -> dict[str, Any]:
         """Candidate ``i`` (an engine index) as a dict with the JSON keys."""
@@ -322,9 +363,14 @@ class RankResult:
         cols["gearhead_input_speed"] = _floats(np.where(has_gh, r.peak_speed[idx], 0.0))
         cols["feasible"] = [bool(f) for f in feasible]
         cols["reasons"] = [self._reason_texts(int(i)) for i in idx]
-        cols["unchecked"] = [[eng.REASON_TEXT[b] for b in _BITS if int(r.unchecked[i]) & b] for i in idx]
+        cols["unchecked"] = [[REASON_TEXT[b] for b in _BITS if int(r.unchecked[i]) & b] for i in idx]
         cols["binding_limit"] = self.binding_limits(idx)
         cols["name"] = [str(v) for v in m.name[mi]]
+        g = self.groups
+        cols["required_ratio"] = _floats(g.required_ratio[idx])
+        cols["motor_rank"] = [int(k) if k > 0 else None for k in g.motor_rank[idx]]
+        cols["best_of_motor"] = [bool(b) for b in g.best[idx]]
+        cols["more_couplings"] = [int(k) for k in g.more[idx]]
         cols["gearhead_kind"] = gh(p.kind)
         currency = self.catalog_stamp.currency if self.catalog_stamp is not None else {}
         cols["price_currency"] = [
@@ -386,7 +432,9 @@ class RankResult:
         for b in _BITS:
             if not mask & b:
                 continue
-            if b in eng.REASON_ARRAYS and b in _LIMIT_WORDS:
+            if b == MARGIN:
+                out.append(self._margin_text(i))
+            elif b in eng.REASON_ARRAYS and b in _LIMIT_WORDS:
                 value_name, limit_name = eng.REASON_ARRAYS[b]
                 word, unit, f = _LIMIT_WORDS[b]
                 value = float(getattr(r, value_name)[i]) * f
@@ -398,8 +446,25 @@ class RankResult:
                     digits += 1
                 out.append(f"{word} {shown_value} {unit} > {shown_limit} {unit}")
             else:
-                out.append(eng.REASON_TEXT[b])
+                out.append(REASON_TEXT[b])
         return out
+
+    def _margin_text(self, i: int) -> str:
+        """``margin 4.2% < 10% on average motor dissipation (3.16 W of 3.3 W)``: the binding limit's headroom,
+        the one required, and the value against the limit."""
+        r = self.engine
+        name = self.binding_limits(np.array([i], dtype=np.int64))[0]
+        bit = next((b for b, n in LIMIT_NAMES.items() if n == name), None)
+        have, need = _pct(float(r.margin[i])), _pct(self.request.margin)
+        if bit is None:
+            return f"margin {have} < {need}"
+        value_name, limit_name = eng.REASON_ARRAYS[bit]
+        _, unit, f = _LIMIT_WORDS[bit]
+        value, limit = float(getattr(r, value_name)[i]) * f, float(getattr(r, limit_name)[i]) * f
+        text = f"margin {have} < {need} on {name} ({_num(value)} {unit} of {_num(limit)} {unit})"
+        if self.move.series_resistance == "auto" and float(r.rho[i]) > 0:
+            text += "; the auto series resistance just meets the limits: give a fixed rho or a smaller margin"
+        return text
 
     def to_dataframe(self, *, all_candidates: bool = False, unit_names: bool = False) -> pd.DataFrame:
         """The listed candidates as a pandas DataFrame, SI.
@@ -416,7 +481,8 @@ class RankResult:
         Parameters
         ----------
         all_candidates : bool
-            Every candidate evaluated, feasible ones first in rank order (ignores ``top``).
+            Every candidate of the couplings ranked (the ideal gear only when asked for), feasible ones first
+            in rank order (ignores ``top`` and the grouping by motor).
         unit_names : bool
             Put each column's SI unit in its name, ``key [unit]``.
 
@@ -429,9 +495,9 @@ class RankResult:
 
         if all_candidates:
             r = self.engine
-            idx = np.concatenate([r.order, np.flatnonzero(~r.feasible)])
+            idx = np.concatenate([r.order, np.flatnonzero(~r.feasible & self._listed)])
         else:
-            idx = self.indices()
+            idx = self.member_indices()
         cols, units = self.flat_columns(idx)
         df = pd.DataFrame(cols)
         df["rank"] = df["rank"].astype("Int64")
@@ -493,6 +559,12 @@ class RankResult:
         }
 
 
+def _pct(x: float) -> str:
+    """A headroom as per cent: ``"4.2%"``, ``"10%"``, ``"0.15%"``."""
+    p = 100.0 * x
+    return f"{p:.2g}%" if abs(p) < 10 else f"{p:.0f}%"
+
+
 def _floats(a: np.ndarray) -> list[float]:
     return [float(v) for v in np.asarray(a, dtype=np.float64)]
 
@@ -503,4 +575,6 @@ def _num(x: float) -> str:
     return f"{x:.3g}" if abs(x) < 1000 else f"{x:.0f}"
 
 
-__all__ = ["AXIS_KEYS", "CANDIDATE_KEYS", "DIRECTION_KEYS", "EXTRA_KEYS", "LIMIT_NAMES", "UNITS", "RankResult"]
+__all__ = [
+    "AXIS_KEYS", "CANDIDATE_KEYS", "DIRECTION_KEYS", "EXTRA_KEYS", "LIMIT_NAMES", "REASON_TEXT", "UNITS", "RankResult",
+]  # fmt: skip

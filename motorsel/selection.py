@@ -28,6 +28,7 @@ from motorsel.core import engine as eng
 from motorsel.core.catalog_arrays import CatalogArrays, GearheadPairArrays, MotorArrays
 from motorsel.move import CatalogFilter, MoveRequest, load_move, override, parse_move
 from motorsel.rank_result import AXIS_KEYS, CANDIDATE_KEYS, EXTRA_KEYS, UNITS, RankResult
+from motorsel.rank_screen import evaluated_spec, screen
 
 if TYPE_CHECKING:
     from motorsel.catalog.stamp import CatalogStamp
@@ -70,7 +71,11 @@ def rank(
     **overrides
         SI values replacing the move's settings: any :class:`MoveSpec` field (``objective="peak"``,
         ``voltage_max=24.0``, ``kinds=("gear",)``, ``series_resistance="auto"``...) or
-        :class:`~motorsel.move.CatalogFilter` field (``vendors=("maxon",)``, ``max_mass=0.5``...).
+        :class:`~motorsel.move.CatalogFilter` field (``vendors=("maxon",)``, ``max_mass=0.5``...), or a setting
+        of the ranking: ``margin=0.2`` (the headroom every checked limit keeps), ``allow_unchecked=True``
+        (candidates with limits not checked among the checked ones), ``expand=True`` (every coupling of a motor
+        as its own row, not one row per motor).  ``kinds`` given here is asked for: with ``"gear"`` in it the
+        ideal gear is ranked as rows too (it is always evaluated, for each motor's ``required_ratio``).
 
     Returns
     -------
@@ -83,7 +88,7 @@ def rank(
         request = override(request, **overrides)
     arrays = catalog if isinstance(catalog, CatalogArrays) else load_catalog(catalog, progress=progress)
     filtered, removed = apply_filter(arrays, request.filter)
-    result = eng.evaluate(request.spec, filtered)
+    result = screen(request, eng.evaluate(evaluated_spec(request), filtered))
     return RankResult(request, filtered, result, include_infeasible=include_infeasible, filtered_out=removed,
                       catalog_stamp=getattr(arrays, "stamp", None), move_text=_move_text(request.source))  # fmt: skip
 
@@ -109,8 +114,8 @@ def as_request(move: MoveRequest | eng.MoveSpec | Mapping[str, Any] | str | Path
     """Any accepted form of a move (see :func:`rank`) as a :class:`MoveRequest`."""
     if isinstance(move, MoveRequest):
         return move
-    if isinstance(move, eng.MoveSpec):
-        return MoveRequest(spec=move)
+    if isinstance(move, eng.MoveSpec):  # kinds other than the default are asked for: the ideal gear listed if there
+        return MoveRequest(spec=move, ideal_rows="gear" in move.kinds and move.kinds != eng.COUPLINGS)
     if isinstance(move, str | Path):
         return load_move(move)
     if isinstance(move, Mapping):

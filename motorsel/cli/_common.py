@@ -25,6 +25,16 @@ DbOption = Annotated[
     ),
 ]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON (SI units) instead of a table.")]
+MarginOption = Annotated[
+    str | None,
+    typer.Option(
+        "--margin",
+        metavar="M",
+        help="Headroom every checked limit must keep, (limit - value) / limit, 0 <= M < 1 (default: the file's, "
+        "else 0.1).",
+        show_default=False,
+    ),
+]
 
 # The move file's [load] values on the command line (rank, explain): read exactly as the file's own keys by
 # motorsel.move.load_move(..., load=load_options(...)), an error naming the option.

@@ -16,6 +16,7 @@ from motorsel.cli._common import (
     DistanceOption,
     InertiaOption,
     JsonOption,
+    MarginOption,
     MassOption,
     TimeOption,
     cli_errors,
@@ -47,6 +48,16 @@ def rank_command(
     include_flagged: Annotated[
         bool, typer.Option("--include-flagged", help="Also rank motors whose datasheet failed a consistency check.")
     ] = False,
+    margin: MarginOption = None,
+    allow_unchecked: Annotated[
+        bool,
+        typer.Option("--allow-unchecked", help="Rank candidates with limits not checked among the checked ones "
+                     "(default: after them)."),
+    ] = False,
+    expand: Annotated[
+        bool, typer.Option("--expand", help="List every coupling of a motor as its own row (default: one row per "
+                           "motor, its best coupling).")
+    ] = False,
     voltage_max: Annotated[
         str | None, typer.Option("--voltage-max", help='Supply voltage limit, e.g. "48 V".', show_default=False)
     ] = None,
@@ -68,7 +79,8 @@ def rank_command(
     ] = None,
     kinds: Annotated[
         str | None,
-        typer.Option("--kinds", help="Couplings, comma-separated: gear,gearhead,direct.", show_default=False),
+        typer.Option("--kinds", help="Couplings to rank, comma-separated: gearhead,direct (the default), gear (the ideal "
+                     "gear as a reference row).", show_default=False),
     ] = None,
     vendor: Annotated[
         str | None, typer.Option("--vendor", help="Only these vendors, comma-separated.", show_default=False)
@@ -114,6 +126,9 @@ def _rank(
     objective: str | None,
     include_infeasible: bool,
     include_flagged: bool,
+    margin: str | None,
+    allow_unchecked: bool,
+    expand: bool,
     voltage_max: str | None,
     current_max: str | None,
     drive: str | None,
@@ -144,6 +159,12 @@ def _rank(
         opts["objective"] = mv.parse_objective(objective, "--objective")
     if include_flagged:
         opts["include_flagged"] = True
+    if margin is not None:
+        opts["margin"] = mv.parse_margin(margin, "--margin")
+    if allow_unchecked:
+        opts["allow_unchecked"] = True
+    if expand:
+        opts["expand"] = True
     if voltage_max is not None:
         opts["voltage_max"] = mv.parse_limit(voltage_max, "voltage", "--voltage-max", "voltage_max")
     if current_max is not None:
@@ -276,6 +297,7 @@ _COLUMNS: tuple[tuple[str, str], ...] = (
     ("#", "right"),
     ("motor", "left"),
     ("coupling", "left"),
+    ("ratio\nneeded", "right"),
     ("eta", "right"),
     ("fit", "right"),
     ("tau_s", "right"),
@@ -299,8 +321,19 @@ def columns(result: RankResult) -> tuple[tuple[str, str], ...]:
     speed, force = ("v peak\nm/s", "F peak\nN") if ax.linear else ("ω peak\nrpm", "T peak\nN·m")
     axis = ((speed, "right"), (force, "right"), ("T load\nmN·m", "right"), ("J ratio", "right"),
             ("load\nshare", "right"))  # fmt: skip
-    return _COLUMNS[:3] + axis + _COLUMNS[8:]
+    return _COLUMNS[:4] + axis + _COLUMNS[9:]
 
+
+# Short labels of the binding limit in the margin column (``binding_limit`` spells it out).
+_BINDING_SHORT = {
+    "supply voltage": "supply",
+    "peak current": "current",
+    "peak speed": "speed",
+    "gearhead peak torque": "gear torque",
+    "gearhead RMS torque": "gear T rms",
+    "average motor dissipation": "heat",
+    "winding temperature rise": "winding",
+}
 
 # Short labels for the ``unchecked`` bits shown in the table (the footer spells them out).
 _UNCHECKED_SHORT = {
@@ -319,10 +352,13 @@ _UNCHECKED_SHORT = {
 
 def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> list[list[str]]:
     """The table cells (human units: ms, W, V, A) for candidates ``idx`` (engine indices)."""
+    import math
+
     from rich.markup import escape as e
 
     cols = result.columns(idx)
     unchecked = result.engine.unchecked[idx]
+    grouped = not result.request.expand
     rows = []
     for i in range(len(idx)):
         c = {k: v[i] for k, v in cols.items()}
@@ -338,9 +374,15 @@ def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> l
             coupling = "direct"
         if c["rho"] > 0:
             coupling += f"\n+ {_g(c['series_resistance'])} Ω (rho {_g(c['rho'])})"
-        rank = str(c["rank"]) if c["rank"] is not None else "[red]✗[/]"
+        if grouped and c["feasible"] and c["more_couplings"]:
+            coupling += f"\n[dim]+{c['more_couplings']} more[/]"
+        place = c["motor_rank"] if grouped else c["rank"]
+        rank = str(place) if c["feasible"] and place is not None else "[red]✗[/]"
         pct = 100 * c["margin"] if not c["feasible"] else max(100 * c["margin"], 0.0)
         margin = f"{pct:.2g}%" if 0 < abs(pct) < 1 else f"{pct + 0.0:.0f}%"  # never "-0%"
+        if c["binding_limit"]:
+            margin += f"\n{_BINDING_SHORT.get(c['binding_limit'], c['binding_limit'])}"
+        needed = f"{_g(c['required_ratio'])}:1" if math.isfinite(c["required_ratio"]) else "–"
         if result.move.axis is None:
             middle = [f"{c['eta']:.3f}", f"{c['fit']:.3g}", _g(c["tau_s"]), _g(1e3 * c["T_m"]), _g(c["P_m"])]
         else:
@@ -356,6 +398,7 @@ def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> l
             rank,
             motor,
             coupling,
+            needed,
             *middle,
             _g(c["voltage"]),
             _g(c["peak_current"]),
@@ -430,10 +473,16 @@ def header_text(result: RankResult) -> str:
     elif m.dwell is not None:
         limits.append("winding at its cycle's temperature")
     parts += [f"[dim]Note: {escape(note)}[/]" for note in req.notes]  # what the move file left to a default
+    from motorsel.rank_screen import listed_kinds
+
+    ranked = listed_kinds(req)
+    ideal = (f"ideal gear {_g(m.ratio_min)}..{_g(m.ratio_max)}" if "gear" in ranked else
+             f"ratio needed: the ideal gear's, {_g(m.ratio_min)}..{_g(m.ratio_max)}")  # fmt: skip
+    checked = "" if req.allow_unchecked else ", fully checked candidates first"
     parts.append(
-        f"Couplings {', '.join(m.kinds)} (free gear {_g(m.ratio_min)}..{_g(m.ratio_max)}); "
+        f"Couplings ranked: {', '.join(k if k != 'gear' else 'ideal gear' for k in ranked)} ({ideal}); "
         + "; ".join(limits)
-        + f"; objective [bold]{m.objective}[/]."
+        + f"; margin ≥ {100 * req.margin:.3g}% on every checked limit{checked}; objective [bold]{m.objective}[/]."
     )
     return "\n".join(parts)
 
@@ -445,19 +494,28 @@ def footer_text(result: RankResult) -> str:
 
     from motorsel.core.engine import COUPLINGS
 
+    from motorsel.rank_screen import listed_kinds
+
     r = result.engine
+    ranked = listed_kinds(result.request)
     per_kind = ", ".join(
-        f"{k} {int(np.count_nonzero(r.coupling == i))}" for i, k in enumerate(COUPLINGS) if k in result.move.kinds
-    )
+        f"{k} {int(np.count_nonzero(r.coupling == i))}" + ("" if k in ranked else " for the ratio needed, not ranked")
+        for i, k in enumerate(COUPLINGS) if np.any(r.coupling == i)
+    )  # fmt: skip
     shown = len(result.indices())
-    lines = [
-        f"{result.evaluated} candidates evaluated ({per_kind}); {result.feasible} feasible; {shown} shown"
-        + ("" if result.top == 0 else f" (--top {result.top}; 0 = all)")
-        + "."
-    ]
+    top = "" if result.top == 0 else f" (--top {result.top}; 0 = all)"
+    if result.request.expand:
+        listing = f"{shown} shown{top}"
+    else:
+        listing = f"{result.motors_ranked} motors; {shown} shown{top}, one row per motor (--expand: every coupling)"
+    lines = [f"{result.evaluated} candidates evaluated ({per_kind}); {result.feasible} feasible; {listing}."]
+    feasible = r.order
+    if not result.request.allow_unchecked and np.any(r.unchecked[feasible] != 0) and np.any(r.unchecked[feasible] == 0):
+        lines.append("Candidates with a limit not checked rank after the fully checked ones (--allow-unchecked: "
+                     "together).")  # fmt: skip
     rejected = result.rejected_by_reason()
     if rejected:
-        lines.append("Rejected: " + "; ".join(f"{reason}: {n}" for reason, n in rejected.items()) + ".")
+        lines.append("Rejected: " + "; ".join(f"{escape(reason)}: {n}" for reason, n in rejected.items()) + ".")
     unchecked = result.unchecked_by_reason()
     if unchecked:
         lines.append(
