@@ -10,7 +10,8 @@ __all__ = ["DIRECTION_TEXT", "KEY_TEXT", "SYMBOLS"]
 #: Key -> meaning, for every key of :data:`~motorsel.rank_result.CANDIDATE_KEYS` and
 #: :data:`~motorsel.rank_result.AXIS_KEYS`, in their order.
 KEY_TEXT: dict[str, str] = {
-    "rank": "position in the ranking, 1 = best; empty (null) for a rejected candidate",
+    "rank": "position in the ranking of every coupling (as with --expand), 1 = best; empty (null) for a rejected "
+    "candidate",
     "vendor": "motor vendor",
     "part_number": "motor part number",
     "coupling": "gear (an ideal gear at the best ratio, not a part), gearhead (a catalogue gearhead) or direct",
@@ -56,8 +57,9 @@ KEY_TEXT: dict[str, str] = {
     "empty (null) for other couplings, where not given, or without a dwell",
     "gearhead_input_speed": "a gearhead's peak input speed (the motor's peak speed), checked with the motor's "
     "against speed_limit; 0 for other couplings",
-    "feasible": "true when every checked limit holds",
-    "reasons": "why the candidate is rejected, with the values; empty when feasible",
+    "feasible": "true when every checked limit holds with the required margin ([rank] margin, --margin)",
+    "reasons": "why the candidate is rejected, with the values (\"margin 4.2% < 10% on ...\": within every limit "
+    "but short of the required margin); empty when feasible",
     "margin": "least relative headroom (limit - value) / limit over the checked limits: >= 0 when feasible",
     "binding_limit": "the checked limit with the least headroom (the one margin is of): supply voltage, peak "
     "current, peak speed, gearhead peak torque, average motor dissipation or winding temperature rise",
@@ -70,6 +72,12 @@ KEY_TEXT: dict[str, str] = {
     "gearhead coupling, and when unknown",
     "price_currency": "ISO 4217 code of price as the catalogue gives it (EUR...); empty (null) without a price or "
     "when the catalogue gives no currency",
+    "required_ratio": "the ratio the motor needs: its ideal gear's (the free gear the objective picks in [coupling] "
+    "ratio), evaluated for every motor; empty (null) for non-physical data",
+    "motor_rank": "the place of the candidate's motor in the ranking by motor (one row per motor, its best "
+    "coupling); empty (null) when the motor has no feasible coupling",
+    "best_of_motor": "true for the motor's best coupling, the row the table shows without --expand",
+    "more_couplings": "how many other feasible couplings the motor has (the table's \"+N more\")",
     "load_torque": "real axis: the constant load torque at the motor shaft through the lossy chain",
     "reflected_inertia": "real axis: load + mechanism inertia at the motor shaft",
     "inertia_ratio": "real axis: reflected inertia / the motor's own (rotor + gearhead input)",

@@ -19,7 +19,7 @@ import numpy as np
 from motorsel.core import engine as eng
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.move import MoveRequest
-from motorsel.rank_screen import MARGIN, MARGIN_TEXT, Groups, groups, listed
+from motorsel.rank_screen import MARGIN, MARGIN_TEXT, Groups, groups, listed, listed_kinds
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -536,6 +536,9 @@ class RankResult:
         d["filter"] = {k: list(v) if isinstance(v, tuple) else v for k, v in f.items()}
         d["top"] = self.top
         d["source"] = self.request.source
+        req = self.request
+        d.update(margin=req.margin, allow_unchecked=req.allow_unchecked, expand=req.expand,
+                 ranked_kinds=list(listed_kinds(req)))  # fmt: skip
         return d
 
     def to_json_dict(self) -> dict[str, Any]:

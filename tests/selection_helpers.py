@@ -149,6 +149,11 @@ ISSUE_KEYS = [
     "mass",
     "price",
     "price_currency",
+    # issue 11 "buyable first": the motor's required ratio and the ranking by motor
+    "required_ratio",
+    "motor_rank",
+    "best_of_motor",
+    "more_couplings",
     # issue 10: the datasheet ratings and the drive, in every output
     "drive_mode",
     "profile",

@@ -17,6 +17,7 @@ from motorsel.cli._common import (
     DistanceOption,
     InertiaOption,
     JsonOption,
+    MarginOption,
     MassOption,
     TimeOption,
     cli_errors,
@@ -45,7 +46,8 @@ torque between the load and the acceleration, energy and holding; --out writes t
 against time; the speed-torque plane with the load's torque line, the holding point, the motor's ranges and
 the operating points; the limits in %).
 
---time, --distance, --inertia and --mass replace the move file's values, as in `motorsel rank`.
+--time, --distance, --inertia and --mass replace the move file's values, as in `motorsel rank`; the verdict
+holds the candidate to the move file's \\[rank] margin (default 0.1) or --margin.
 
 Example: motorsel explain maxon 148867 data/examples/pick_and_place.toml --gearhead maxon 203115 --out figs
 """
@@ -75,6 +77,7 @@ def explain_command(
     time: TimeOption = None,
     inertia: InertiaOption = None,
     mass: MassOption = None,
+    margin: MarginOption = None,
     as_json: JsonOption = False,
     db: DbOption = None,
 ) -> None:
@@ -101,6 +104,8 @@ def explain_command(
     else:
         coupling = Coupling("gear")
     request = mv.load_move(move_file, load=load_options(time, distance, inertia, mass))
+    if margin is not None:
+        request = mv.override(request, margin=mv.parse_margin(margin, "--margin"))
     if out is not None:
         from motorsel.plots.explain_figs import check_out_dir
 
@@ -191,13 +196,16 @@ def limits_table(ex: Explanation) -> Any:
 
 def verdict_text(ex: Explanation) -> str:
     """``Verdict: feasible``, ``Verdict: feasible, 2 limits not checked: gearhead inertia, winding temperature``
-    (what the catalogue could not check is part of the verdict), or ``Verdict: not feasible: <reasons>`` (rich
-    markup)."""
+    (what the catalogue could not check is part of the verdict), ``Verdict: rejected, within every limit but
+    margin 4.2% < 10% on ...`` (short of the ``[rank] margin`` / ``--margin``), or ``Verdict: not feasible:
+    <reasons>`` (rich markup)."""
     from rich.markup import escape as e
 
     from motorsel.core.spec import REASON_TEXT, SHORT_TEXT
 
     c = ex.candidate
+    if c["reasons"] and all(r.startswith("margin ") for r in c["reasons"]):  # within every limit, short of the margin
+        return "Verdict: [red]rejected[/], within every limit but " + e("; ".join(c["reasons"]))
     if not c["feasible"]:
         return "Verdict: [red]not feasible[/]: " + e("; ".join(c["reasons"]))
     short = {REASON_TEXT[b]: name for b, name in SHORT_TEXT.items()}

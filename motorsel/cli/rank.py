@@ -498,10 +498,10 @@ def footer_text(result: RankResult) -> str:
 
     r = result.engine
     ranked = listed_kinds(result.request)
-    per_kind = ", ".join(
-        f"{k} {int(np.count_nonzero(r.coupling == i))}" + ("" if k in ranked else " for the ratio needed, not ranked")
-        for i, k in enumerate(COUPLINGS) if np.any(r.coupling == i)
-    )  # fmt: skip
+    counts = {k: int(np.count_nonzero(r.coupling == i)) for i, k in enumerate(COUPLINGS) if np.any(r.coupling == i)}
+    per_kind = ", ".join(f"{k} {n}" for k, n in counts.items() if k in ranked)
+    if "gear" in counts and "gear" not in ranked:
+        per_kind += f"; ideal gear {counts['gear']} for the ratio needed, not ranked"
     shown = len(result.indices())
     top = "" if result.top == 0 else f" (--top {result.top}; 0 = all)"
     if result.request.expand:

@@ -52,6 +52,7 @@ from motorsel.explain.datasheet import (
 from motorsel.explain.lookup import _original_row, find_motor, find_pair
 from motorsel.explain.tables import _limits, _phases, direct_drive, general_moves
 from motorsel.move import MoveRequest, override
+from motorsel.rank_screen import evaluated_spec, listed_kinds, screen
 from motorsel.selection import RankResult, apply_filter, as_request
 
 F = np.ndarray
@@ -293,8 +294,9 @@ def explain(
         base = dataclasses.replace(base, ratio_min=float(coupling.ratio), ratio_max=float(coupling.ratio))
     one = _one_candidate(arrays, mi, pi)
     cspec = dataclasses.replace(base, kinds=(coupling.kind,))
-    res = eng.evaluate(cspec, one)
-    rr = RankResult(dataclasses.replace(request, spec=cspec), one, res, include_infeasible=True)
+    creq = dataclasses.replace(request, spec=cspec)
+    res = screen(creq, eng.evaluate(cspec, one))  # the margin of [rank] margin / --margin, as rank applies it
+    rr = RankResult(creq, one, res, include_infeasible=True)
     cand = rr.candidate(0)
     cand["reasons"] = rr.reason_texts(0)
     # "rank": the candidate's place in `motorsel rank` for the same move file (None where rank does not list
@@ -415,9 +417,9 @@ def _place_in_ranking(
 ) -> tuple[int | None, int]:
     """``(rank, number ranked)`` of this motor and coupling in the ranking of ``request`` (``rank``'s own)."""
     filtered, _ = apply_filter(arrays, request.filter)
-    res = eng.evaluate(request.spec, filtered)
+    res = screen(request, eng.evaluate(evaluated_spec(request), filtered))
     n_ranked = len(res.order)
-    if coupling.kind not in request.spec.kinds or (coupling.kind == "gear" and coupling.ratio is not None):
+    if coupling.kind not in listed_kinds(request) or (coupling.kind == "gear" and coupling.ratio is not None):
         return None, n_ranked
     fm = np.flatnonzero(np.asarray(filtered.motors.id) == arrays.motors.id[mi])
     if fm.size == 0:
