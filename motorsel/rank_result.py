@@ -238,8 +238,9 @@ class RankResult:
 
     @property
     def evaluated(self) -> int:
-        """Number of candidates evaluated."""
-        return len(self.engine)
+        """Number of candidates evaluated of the couplings ranked (the ideal gear, evaluated for every motor's
+        ``required_ratio``, counts only when it is ranked as rows)."""
+        return int(np.count_nonzero(self._listed))
 
     @property
     def feasible(self) -> int:

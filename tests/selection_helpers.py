@@ -176,6 +176,9 @@ inertia = "1.2 kg*cm^2"
 distance = "90 deg"
 time = "60 ms"
 
+[coupling]  # the ideal gear asked for as rows (issue 11: rank lists only buyable couplings by default)
+kinds = ["gear", "gearhead", "direct"]
+
 [drive]
 voltage_max = "48 V"
 current_max = "10 A"

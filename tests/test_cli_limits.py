@@ -351,7 +351,9 @@ def test_bad_option_values_are_echoed_whole(
 def test_top_option_still_takes_numbers(tmp_path: Path, small: list[int]) -> None:
     res = _run("rank", _write(tmp_path, BASE), "--top", "2", "--json")
     assert res.exit_code == 0
-    assert len(json.loads(res.stdout)["candidates"]) == 2
+    cands = json.loads(res.stdout)["candidates"]  # the 2 motors shown, each with every feasible coupling
+    assert [c["motor_rank"] for c in cands if c["best_of_motor"]] == [1, 2]
+    assert {c["motor_rank"] for c in cands} == {1, 2}
 
 
 def test_explain_ratio_that_is_not_a_number(tmp_path: Path) -> None:

@@ -47,9 +47,12 @@ def test_table(runner: CliRunner, small: None, move_file: Path) -> None:
     assert res.exit_code == 0, res.output
     out = res.output
     assert "Move (" in out and "load power P_l = 11 W" in out
-    assert "supply ≤ 48 V; peak current ≤ 10 A; objective rated." in out
+    assert "Couplings ranked: ideal gear, gearhead, direct (ideal gear in 1..300); " in out  # MOVE_TOML asks for gear
+    assert ("supply ≤ 48 V; peak current ≤ 10 A; margin ≥ 10% on every checked limit, fully checked candidates first; "
+            "objective rated.") in out  # fmt: skip
     assert "maxon 110045" in out and "ideal gear 33.6:1" in out
-    assert "12 candidates evaluated (gear 4, gearhead 4, direct 4); 1 feasible; 1 shown" in out
+    assert ("12 candidates evaluated (gear 4, gearhead 4, direct 4); 1 feasible; 1 motor ranked; 1 shown (--top 15; "
+            "0 = all), a ranked motor's best coupling per row (--expand: every coupling).") in out  # fmt: skip
     assert "Rejected: peak current above the drive limit: 10;" in out
 
 
@@ -58,7 +61,7 @@ def test_include_infeasible_lists_reasons(runner: CliRunner, small: None, move_f
     assert res.exit_code == 0, res.output
     assert "rejected because" in res.output
     assert "peak current 13.3 A > 10 A" in res.output
-    assert "12 shown." in res.output
+    assert "12 shown, a ranked motor's best coupling per row" in res.output
 
 
 def test_json_exact_keys(runner: CliRunner, small: None, move_file: Path) -> None:

@@ -127,10 +127,11 @@ def test_dataframe(move_file: Path) -> None:
 def test_accepts_movespec_dict_and_request(move_file: Path) -> None:
     req = parse_move_text(MOVE_TOML, source="x")
     a = rank(req, small_catalog(), top=0, include_infeasible=True).to_json_dict()["candidates"]
-    b = rank(req.spec, small_catalog(), top=0, include_infeasible=True, current_max=10.0).to_json_dict()
+    b = rank(req.spec, small_catalog(), top=0, include_infeasible=True, current_max=10.0,
+             kinds=("gear", "gearhead", "direct")).to_json_dict()  # fmt: skip
     c = rank(
         {"load": {"inertia": "1.2 kg*cm^2", "distance": "90 deg", "time": "60 ms"},
-         "drive": {"voltage_max": "48 V", "current_max": "10 A"}},
+         "coupling": {"kinds": ["gear", "gearhead", "direct"]}, "drive": {"voltage_max": "48 V", "current_max": "10 A"}},
         small_catalog(), top=0, include_infeasible=True,
     ).to_json_dict()  # fmt: skip
     from motorsel.export import finite  # nan (an unknown price, mass) never equals itself: compared as None
@@ -223,7 +224,9 @@ def _simulate(voltage: float, r_total: float, ke: float, kt: float, inertia: flo
 
 @pytest.mark.parametrize("objective", ["rated", "peak", "average"])
 def test_reported_candidates_make_the_move_in_time(move_file: Path, objective: str) -> None:
-    r = rank(move_file, small_catalog(), objective=objective, current_max=None, top=0)
+    # margin 0: the physics of every feasible candidate (the constrained free gear of "peak" and "average" sits at
+    # the voltage limit, so no margin is left on it)
+    r = rank(move_file, small_catalog(), objective=objective, current_max=None, top=0, margin=0.0)
     cat = r.catalog
     assert r.candidates
     for c in r.candidates[:3]:

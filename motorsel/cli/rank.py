@@ -476,7 +476,7 @@ def header_text(result: RankResult) -> str:
     from motorsel.rank_screen import listed_kinds
 
     ranked = listed_kinds(req)
-    ideal = (f"ideal gear {_g(m.ratio_min)}..{_g(m.ratio_max)}" if "gear" in ranked else
+    ideal = (f"ideal gear in {_g(m.ratio_min)}..{_g(m.ratio_max)}" if "gear" in ranked else
              f"ratio needed: the ideal gear's, {_g(m.ratio_min)}..{_g(m.ratio_max)}")  # fmt: skip
     checked = "" if req.allow_unchecked else ", fully checked candidates first"
     parts.append(
@@ -501,13 +501,15 @@ def footer_text(result: RankResult) -> str:
     counts = {k: int(np.count_nonzero(r.coupling == i)) for i, k in enumerate(COUPLINGS) if np.any(r.coupling == i)}
     per_kind = ", ".join(f"{k} {n}" for k, n in counts.items() if k in ranked)
     if "gear" in counts and "gear" not in ranked:
-        per_kind += f"; ideal gear {counts['gear']} for the ratio needed, not ranked"
+        per_kind += f"; and the ideal gear of each motor for the ratio needed, not ranked: {counts['gear']}"
     shown = len(result.indices())
     top = "" if result.top == 0 else f" (--top {result.top}; 0 = all)"
     if result.request.expand:
         listing = f"{shown} shown{top}"
     else:
-        listing = f"{result.motors_ranked} motors; {shown} shown{top}, one row per motor (--expand: every coupling)"
+        n = result.motors_ranked
+        listing = (f"{n} motor{'' if n == 1 else 's'} ranked; {shown} shown{top}, a ranked motor's best coupling per "
+                   "row (--expand: every coupling)")  # fmt: skip
     lines = [f"{result.evaluated} candidates evaluated ({per_kind}); {result.feasible} feasible; {listing}."]
     feasible = r.order
     if not result.request.allow_unchecked and np.any(r.unchecked[feasible] != 0) and np.any(r.unchecked[feasible] == 0):

@@ -302,6 +302,8 @@ def explain(
     # "rank": the candidate's place in `motorsel rank` for the same move file (None where rank does not list
     # it: infeasible, flagged, filtered out, or a coupling rank does not evaluate such as a fixed --ratio)
     cand["rank"], cand["ranked_among"] = _place_in_ranking(request, arrays, mi, pi, coupling)
+    cand["required_ratio"] = _required_ratio(spec, one) if coupling.kind != "gear" or coupling.ratio is not None else (
+        cand["gear_ratio"])  # fmt: skip
     if bool(arrays.motors.flagged[mi]):
         cand["flagged"] = True
 
@@ -410,6 +412,12 @@ def _explain_axis(
         profiles=compare(cspec, one, res),
         operating_points=points,
     )
+
+
+def _required_ratio(spec: eng.MoveSpec, one: CatalogArrays) -> float:
+    """The ratio of the motor's ideal gear for the move (its ``required_ratio`` in ``rank``), NaN for bad data."""
+    g = eng.evaluate(dataclasses.replace(spec, include_flagged=True, kinds=("gear",)), one)
+    return math.nan if int(g.reasons[0]) & eng.BAD_DATA else float(g.gear_ratio[0])
 
 
 def _place_in_ranking(
