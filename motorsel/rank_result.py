@@ -319,6 +319,11 @@ class RankResult:
         return np.concatenate([members, idx[~r.feasible[idx]]])
 
     @property
+    def rows(self) -> list[dict[str, Any]]:
+        """The table's rows (:meth:`indices`: one per motor unless ``expand``) as dicts with the JSON keys, SI."""
+        return self._records(self.indices(), extra=False)
+
+    @property
     def candidates(self) -> list[dict[str, Any]]:
         """The listed candidates (see :meth:`member_indices`) as dicts with exactly the JSON keys, SI."""
         return self._records(self.member_indices(), extra=False)

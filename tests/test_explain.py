@@ -160,7 +160,8 @@ def test_ratio_sweep_gearhead_points_are_engine_values(explained, catalog, reque
     pts = explained["gear"].curves["ratio_sweep"]["gearheads"]
     assert pts["part_number"] == ["203113", "203115", "203120", "203130"]
     rr = rank(request_, catalog, include_infeasible=True, top=0, kinds=("gearhead",))
-    assert np.array_equal(pts["min_move_time"], rr.engine.min_move_time)
+    gearheads = rr.engine.coupling == 1  # rank evaluates each motor's ideal gear too (its required ratio)
+    assert np.array_equal(pts["min_move_time"], rr.engine.min_move_time[gearheads])
     assert explained["gearhead"].candidate["min_move_time"] == pts["min_move_time"][1]
 
 
