@@ -39,18 +39,24 @@ def test_example_runs_in_the_cli(path: Path, bundled_db_url: str) -> None:  # no
 
 def test_pick_and_place(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
     r = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog)
-    c = r.candidates
-    assert len(c) == 30
-    assert all(2.0 < x["P_m"] < 10.0 for x in c)  # 5-9 W class motors
-    assert all(10.0 <= x["gear_ratio"] <= 23.0 for x in c)
-    assert {"maxon", "FAULHABER"} <= {x["vendor"] for x in c}
-    rated = [x["continuous_torque_utilisation"] for x in c if x["continuous_current"] > 0]
-    assert all(u <= 1.0 + 1e-9 for u in rated) and sum(u >= 0.85 for u in rated) >= 0.8 * len(rated)
-    gearheads = [x for x in c if x["coupling"] == "gearhead"]
-    assert len(gearheads) > 10 and any(x["fit"] > 1.1 for x in gearheads)
-    full = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog, top=0).candidates
-    first_direct = next(x for x in full if x["coupling"] == "direct")
-    assert first_direct["rank"] > 30 and first_direct["vendor"] == "T-MOTOR"
+    rows = r.rows
+    assert len(rows) == 30 and len({(x["vendor"], x["part_number"]) for x in rows}) == 30  # one row per motor
+    assert {x["coupling"] for x in r.candidates} <= {"gearhead", "direct"}  # buyable parts only
+    first = rows[0]
+    assert (first["part_number"], first["gearhead_part_number"]) == ("283835", "407883")  # EC-max 16 + GP 16
+    assert first["unchecked"] == [] and first["binding_limit"] == "gearhead peak torque"
+    assert 0.1 <= first["margin"] < 0.11 and first["gear_ratio"] == pytest.approx(19.2, rel=0.01)
+    assert first["required_ratio"] == pytest.approx(22.5, rel=0.01)
+    # the fully checked motors first, then the ones with a limit not checked (FAULHABER 2237S from there)
+    checked = [not x["unchecked"] for x in rows]
+    assert checked == sorted(checked, reverse=True)
+    full = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog, top=0).rows
+    faulhaber = next(x for x in full if x["vendor"] == "FAULHABER")
+    assert faulhaber["unchecked"] and faulhaber["motor_rank"] > 30 and faulhaber["P_m"] < 10
+    assert all(not x["unchecked"] for x in full[: faulhaber["motor_rank"] - 1])
+    loose = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog, top=5, allow_unchecked=True).rows
+    assert [x["part_number"] for x in loose[:2]] == ["283835", "2237S012CXR"]
+    assert all(0.9 <= x["continuous_torque_utilisation"] <= 0.95 for x in rows[:10])  # near the continuous rating
     reasons = r.rejected_by_reason()
     top4 = list(reasons)[:4]
     assert "peak current above the drive limit" in top4
@@ -60,37 +66,66 @@ def test_pick_and_place(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
     assert r.unchecked_by_reason().get("average dissipation above the motor's thermal limit", 0) < 0.01 * r.evaluated
 
 
+def test_pick_and_place_margin_rejects_the_ec_max_16_283833(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """Within every limit but 7.9 % from the heat limit: rejected at the default 10 %, #1 with --margin 0."""
+    r = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog, include_infeasible=True, top=0)
+    c = next(x for x in r.candidates if x["part_number"] == "283833" and x["gearhead_part_number"] == "407883")
+    assert not c["feasible"] and c["rank"] is None
+    assert c["reasons"] == ["margin 7.9% < 10% on average motor dissipation (5.16 W of 5.6 W)"]
+    zero = rank(EXAMPLES / "pick_and_place.toml", bundled_catalog, margin=0.0).rows[0]
+    assert (zero["part_number"], zero["gearhead_part_number"], zero["feasible"]) == ("283833", "407883", True)
+    assert zero["margin"] == pytest.approx(c["margin"], rel=1e-12)
+
+
 def test_disk_drive_seek(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
     r = rank(EXAMPLES / "disk_drive_seek.toml", bundled_catalog)
-    c = r.candidates
+    rows = r.rows
     assert r.move.objective == "peak"
-    peak = [x["input_power_peak"] for x in c]
-    assert peak == sorted(peak)
-    assert all(x["gear_ratio"] <= 3.0 for x in c)
-    assert all(0.2 <= x["eta"] <= 0.35 for x in c)
-    assert all(x["tau_s"] < 10 for x in c)
+    assert {x["coupling"] for x in rows} == {"gear"}  # "gear" asked for in kinds: the ideal gear is ranked
+    assert all(x["more_couplings"] == 1 for x in rows)  # and each motor's direct coupling, behind it
+    peak = [x["input_power_peak"] for x in rows]
+    assert peak == sorted(peak) and 190 < peak[0] < 195
+    assert all(x["unchecked"] == [] for x in rows)
+    assert all(3.3 <= x["gear_ratio"] <= 3.5 and 0.3 <= x["eta"] <= 0.4 and x["tau_s"] < 4 for x in rows)
+    loose = rank(EXAMPLES / "disk_drive_seek.toml", bundled_catalog, allow_unchecked=True).rows
+    assert loose[0]["input_power_peak"] < 0.8 * peak[0] and loose[0]["unchecked"]
+    assert all(1.0 <= x["gear_ratio"] <= 2.85 for x in loose)
     assert next(iter(r.rejected_by_reason())) == "supply voltage above the limit"
 
 
 def test_series_resistance_pays(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
     auto = rank(EXAMPLES / "series_resistance_slow_move.toml", bundled_catalog)
     none = rank(EXAMPLES / "series_resistance_slow_move.toml", bundled_catalog, series_resistance="none")
-    best_auto, best_none = auto.candidates[0], none.candidates[0]
+    best_auto, best_none = auto.rows[0], none.rows[0]
+    assert auto.request.margin == 0.0  # the file asks for none: "auto" meets the limit exactly
     assert best_auto["rho"] > 0.5
     assert best_none["rho"] == 0.0
     assert best_auto["P_m"] < 0.9 * best_none["P_m"]  # a smaller motor makes the move
     assert auto.feasible > none.feasible
-    assert all(x["tau_s"] > 50 for x in auto.candidates[:2])
+    assert all(x["tau_s"] > 50 for x in auto.rows[:2])
+    assert best_none["part_number"].startswith("DCX14L") and 2.5 < best_none["required_ratio"] < 3.5
+    # at the default margin every candidate that needs a resistor is rejected, naming the supply voltage
+    tight = rank(EXAMPLES / "series_resistance_slow_move.toml", bundled_catalog, margin=0.1, include_infeasible=True,
+                 top=0)  # fmt: skip
+    assert all(x["rho"] == 0.0 for x in tight.rows if x["feasible"])
+    needed = [x for x in tight.candidates if x["reasons"] and x["rho"] > 0 and x["reasons"][0].startswith("margin")]
+    assert needed and all(" < 10% on supply voltage " in x["reasons"][0] for x in needed)
 
 
 def test_direct_drive_table(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
     r = rank(EXAMPLES / "direct_drive_table.toml", bundled_catalog)
-    c = r.candidates
-    assert {x["coupling"] for x in c} == {"direct"}
-    assert all(x["gear_ratio"] == 1.0 for x in c)
-    assert all(x["eta"] < 0.05 and x["fit"] > 1.0 for x in c)
-    assert sorted(x["fit"] for x in c)[len(c) // 2] > 1.5  # giving up the gear costs most of them dearly
+    c = r.rows
+    assert {x["coupling"] for x in r.candidates} == {"direct"}
+    assert all(x["gear_ratio"] == 1.0 and x["required_ratio"] > 1.4 for x in c)
+    assert all(x["eta"] < 0.1 and x["fit"] > 1.0 for x in c)
     assert all(x["P_m"] > 3 * x["P_l"] for x in c)
-    assert {x["vendor"] for x in c} <= {"Allied Motion", "T-MOTOR"}  # torque and gimbal motors
-    assert all(x["voltage_fraction"] <= 1.0 for x in c)  # within their nominal voltage (no thermal data to go beyond)
+    # fully checked first: big maxon motors far below their nominal voltage
+    assert {x["vendor"] for x in c} == {"maxon"} and all(not x["unchecked"] for x in c)
+    assert all(x["voltage_fraction"] <= 0.15 for x in c)
+    # the torque and gimbal motors that suit the table lack max speed and winding data: first with allow_unchecked
+    loose = rank(EXAMPLES / "direct_drive_table.toml", bundled_catalog, allow_unchecked=True).rows
+    assert {x["vendor"] for x in loose} <= {"Allied Motion", "T-MOTOR"}  # torque and gimbal motors
+    assert all(x["eta"] < 0.05 and x["P_m"] < 100 and x["unchecked"] for x in loose)
+    assert sorted(x["fit"] for x in loose)[len(loose) // 2] > 1.5  # giving up the gear costs most of them dearly
+    assert all(x["voltage_fraction"] <= 1.0 for x in loose)  # within nominal voltage (no thermal data to go beyond)
     assert r.move.dwell == pytest.approx(0.35)
