@@ -1,0 +1,219 @@
+"""Issue 11, "a pick an engineer trusts": the required margin, buyable couplings first (the ideal gear as each
+motor's ratio needed), candidates with unchecked limits after the checked ones, and one row per motor."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+from selection_helpers import MOVE_TOML, small_catalog
+from typer.testing import CliRunner
+
+from motorsel.cli import app
+from motorsel.errors import MoveFileError
+from motorsel.move import DEFAULT_MARGIN, parse_move_text
+from motorsel.selection import rank
+
+# MOVE_TOML asks for the ideal gear; at 200 ms the small catalogue has 6 feasible couplings of 3 motors
+SLOW = MOVE_TOML.replace('time = "60 ms"', 'time = "200 ms"')
+BUYABLE = SLOW.replace('kinds = ["gear", "gearhead", "direct"]', 'kinds = ["gearhead", "direct"]')
+NO_KINDS = re.sub(r"\[coupling\].*\nkinds = .*\n", "", SLOW)
+
+
+def _rank(text: str, **kw):
+    return rank(parse_move_text(text, source="m.toml"), small_catalog(), **kw)
+
+
+def _key(c: dict) -> tuple:
+    return c["part_number"], c["coupling"], c["gearhead_part_number"]
+
+
+# ---- the margin ----------------------------------------------------------------------------------------------
+
+
+def test_default_margin_is_ten_per_cent() -> None:
+    assert DEFAULT_MARGIN == 0.1
+    assert parse_move_text(SLOW, source="m.toml").margin == 0.1
+
+
+@pytest.mark.parametrize(("written", "value"), [("0.2", 0.2), ('"15 %"', 0.15), ("0", 0.0), ('"0.05"', 0.05)])
+def test_margin_in_the_move_file(written: str, value: float) -> None:
+    req = parse_move_text(SLOW + f"margin = {written}\n", source="m.toml")
+    assert req.margin == pytest.approx(value, rel=1e-12)
+
+
+@pytest.mark.parametrize("written", ["-0.1", "1", "1.5", '"100 %"'])
+def test_margin_out_of_range_names_file_line_field_value_and_range(written: str) -> None:
+    text = SLOW + f"margin = {written}\n"
+    line = text.count("\n")  # the last line
+    with pytest.raises(MoveFileError) as exc:
+        parse_move_text(text, source="m.toml")
+    assert str(exc.value) == (
+        f"m.toml line {line}: [rank] margin = {written.replace(chr(34), chr(39))}: must be >= 0 and < 1 (the "
+        "headroom (limit - value) / limit each checked limit keeps, e.g. 0.1 or \"10 %\")"
+    )
+
+
+def test_allow_unchecked_must_be_a_boolean() -> None:
+    assert parse_move_text(SLOW + "allow_unchecked = true\n", source="m.toml").allow_unchecked is True
+    with pytest.raises(MoveFileError) as exc:
+        parse_move_text(SLOW + 'allow_unchecked = "yes"\n', source="m.toml")
+    assert str(exc.value) == f"m.toml line {SLOW.count(chr(10)) + 1}: [rank] allow_unchecked = 'yes': expected true or false"
+
+
+def test_margin_rejection_names_the_binding_limit_and_is_not_a_limit_failure() -> None:
+    """maxon 110045 direct makes the 200 ms move at 47.5 V of 48 V: within its limits, 1.1 % from the supply's."""
+    r = _rank(SLOW, include_infeasible=True, top=0)
+    c = next(x for x in r.candidates if _key(x) == ("110045", "direct", None))
+    assert not c["feasible"] and c["rank"] is None
+    assert c["reasons"] == ["margin 1.1% < 10% on supply voltage (47.5 V of 48 V)"]
+    assert c["binding_limit"] == "supply voltage"
+    assert c["margin"] == pytest.approx((c["voltage_limit"] - c["voltage"]) / c["voltage_limit"], rel=1e-12)
+    assert 0 < c["margin"] < 0.1
+    assert r.rejected_by_reason()["margin below the required headroom ([rank] margin)"] == 1
+
+
+def test_margin_rejected_candidate_is_feasible_with_margin_zero() -> None:
+    tight = {_key(c) for c in _rank(SLOW, top=0, expand=True).candidates}
+    loose = _rank(SLOW, top=0, expand=True, margin=0.0)
+    assert {_key(c) for c in loose.candidates} - tight == {("110045", "direct", None)}
+    c = next(x for x in loose.candidates if _key(x) == ("110045", "direct", None))
+    # right after the same motor's ideal gear: the same rated power (the objective's key), the smaller margin
+    assert c["feasible"] and c["reasons"] == [] and c["rank"] == 2
+    assert loose.feasible == 7
+
+
+def test_a_larger_margin_rejects_more_and_every_survivor_keeps_it() -> None:
+    r = _rank(SLOW, top=0, expand=True, margin=0.5)
+    assert [_key(c) for c in r.candidates] == [
+        ("110045", "gear", None), ("148867", "gear", None), ("148867", "direct", None),
+    ]  # fmt: skip
+    assert all(c["margin"] >= 0.5 for c in r.candidates)
+    rejected = _rank(SLOW, top=0, include_infeasible=True, margin=0.5).candidates
+    gh = next(c for c in rejected if _key(c) == ("148867", "gearhead", "203113"))
+    assert gh["reasons"] == ["margin 41% < 50% on peak current (5.9 A of 10 A)"]
+
+
+# ---- buyable first -------------------------------------------------------------------------------------------
+
+
+def test_without_kinds_the_ideal_gear_is_not_ranked_but_gives_the_ratio_needed() -> None:
+    r = _rank(NO_KINDS, top=0, expand=True, include_infeasible=True)
+    assert not r.request.ideal_rows and r.move_dict()["ranked_kinds"] == ["gearhead", "direct"]
+    assert {c["coupling"] for c in r.candidates} == {"gearhead", "direct"}
+    assert r.evaluated == 8  # 4 motors direct + 4 pairs; their 4 ideal gears evaluated too, not counted
+    gear = _rank(SLOW, top=0, expand=True, include_infeasible=True)  # kinds names "gear": ranked as rows
+    ratio = {c["part_number"]: c["gear_ratio"] for c in gear.candidates if c["coupling"] == "gear"}
+    for c in r.candidates:
+        assert c["required_ratio"] == ratio[c["part_number"]]
+    assert ratio["110045"] > 20.0  # a real reduction, not the direct coupling's 1
+    assert next(c for c in r.candidates if c["part_number"] == "110045")["required_ratio"] == ratio["110045"]
+
+
+def test_kinds_with_gear_on_the_command_line_ranks_it() -> None:
+    r = _rank(NO_KINDS, kinds=("gear", "direct"), expand=True)
+    assert r.request.ideal_rows
+    assert [_key(c) for c in r.candidates][:2] == [("110045", "gear", None), ("148867", "gear", None)]
+    assert _rank(SLOW, kinds=("gearhead", "direct")).request.ideal_rows is False
+
+
+# ---- one row per motor ---------------------------------------------------------------------------------------
+
+
+def test_one_row_per_motor_with_the_count_of_its_other_couplings() -> None:
+    r = _rank(SLOW)
+    rows = [(c["motor_rank"], *_key(c), c["more_couplings"]) for c in r.rows]
+    assert rows == [(1, "110045", "gear", None, 0), (2, "148867", "gear", None, 2), (3, "597974", "gear", None, 1)]
+    # the JSON: every feasible coupling of the motors shown, the motor's best first
+    assert [(c["motor_rank"], c["best_of_motor"], *_key(c)) for c in r.candidates] == [
+        (1, True, "110045", "gear", None),
+        (2, True, "148867", "gear", None), (2, False, "148867", "direct", None),
+        (2, False, "148867", "gearhead", "203113"),
+        (3, True, "597974", "gear", None), (3, False, "597974", "direct", None),
+    ]  # fmt: skip
+    assert [c["rank"] for c in r.candidates] == [1, 2, 3, 4, 5, 6]
+
+
+def test_top_counts_motors_and_expand_counts_couplings() -> None:
+    assert [c["part_number"] for c in _rank(SLOW, top=2).rows] == ["110045", "148867"]
+    assert len(_rank(SLOW, top=2).candidates) == 4  # the two motors' four couplings
+    assert [_key(c) for c in _rank(SLOW, top=2, expand=True).candidates] == [
+        ("110045", "gear", None), ("148867", "gear", None)
+    ]  # fmt: skip
+
+
+# ---- the command line ----------------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def small(monkeypatch: pytest.MonkeyPatch) -> None:
+    import motorsel.selection as sel
+
+    monkeypatch.setattr(sel, "load_catalog", lambda db=None, progress=False: small_catalog())
+
+
+def _cli(tmp_path: Path, text: str, *args: str, columns: int = 200):
+    p = tmp_path / "m.toml"
+    p.write_text(text, encoding="utf-8")
+    return CliRunner().invoke(app, ["rank", str(p), *args], catch_exceptions=False, env={"COLUMNS": str(columns)})
+
+
+def test_table_shows_the_group_count_the_ratio_needed_and_the_binding_limit(tmp_path: Path, small: None) -> None:
+    res = _cli(tmp_path, BUYABLE, "--margin", "0")
+    assert res.exit_code == 0, res.output
+    out = res.output
+    header = [ln for ln in out.splitlines() if ln.startswith("┃")]
+    assert "ratio" in header[0] and "needed" in header[1] and "margin" in header[1]
+    lines = out.splitlines()
+    row = next(i for i, ln in enumerate(lines) if "maxon 148867" in ln)
+    assert re.match(r"│\s*2 │ maxon 148867 +│ direct +│ +1:1 │", lines[row])  # the motor's place
+    assert "+1 more" in lines[row + 1]  # its gearhead 203113, behind the direct coupling
+    assert re.search(r"│ +78% │", lines[row]) and re.search(r"│ +current │", lines[row + 1])  # margin, binding limit
+    ideal = _rank(SLOW).rows[0]  # 110045's ideal gear (ranked when asked for)
+    first = next(i for i, ln in enumerate(lines) if "maxon 110045" in ln)
+    assert re.match(rf"│\s*1 │ maxon 110045 +│ direct +│ +{ideal['gear_ratio']:.3g}:1 │", lines[first])
+    assert re.search(r"│ +1% │", lines[first]) and re.search(r"│ +supply │", lines[first + 1])
+    assert ("Couplings ranked: gearhead, direct (ratio needed: the ideal gear's, 1..300); supply ≤ 48 V; peak "
+            "current ≤ 10 A; margin ≥ 0% on every checked limit, fully checked candidates first; objective "
+            "rated.") in out  # fmt: skip
+    assert ("8 candidates evaluated (gearhead 4, direct 4; and the ideal gear of each motor for the ratio needed, "
+            "not ranked: 4); 4 feasible; 3 motors ranked; 3 shown (--top 15; 0 = all), a ranked motor's best "
+            "coupling per row (--expand: every coupling).") in " ".join(out.split())  # fmt: skip
+
+
+def test_cli_margin_expand_and_json(tmp_path: Path, small: None) -> None:
+    doc = json.loads(_cli(tmp_path, BUYABLE, "--json", "--margin", "0", "--expand").output)
+    assert doc["move"]["margin"] == 0.0 and doc["move"]["expand"] is True
+    assert [(c["rank"], c["part_number"], c["coupling"]) for c in doc["candidates"]] == [
+        (1, "110045", "direct"), (2, "148867", "direct"), (3, "148867", "gearhead"), (4, "597974", "direct")
+    ]  # fmt: skip
+    assert doc["feasible"] == 4
+    bad = _cli(tmp_path, BUYABLE, "--margin", "1.2")
+    assert bad.exit_code != 0
+    assert "--margin = '1.2': must be >= 0 and < 1" in bad.output
+
+
+def test_cli_allow_unchecked_in_the_file_and_as_a_flag(tmp_path: Path, small: None) -> None:
+    doc = json.loads(_cli(tmp_path, BUYABLE, "--json", "--allow-unchecked").output)
+    assert doc["move"]["allow_unchecked"] is True
+    doc = json.loads(_cli(tmp_path, BUYABLE + "allow_unchecked = true\n", "--json").output)
+    assert doc["move"]["allow_unchecked"] is True
+
+
+def test_explain_verdict_on_the_margin(tmp_path: Path, small: None) -> None:
+    p = tmp_path / "m.toml"
+    p.write_text(BUYABLE, encoding="utf-8")
+
+    def verdict(*args: str) -> str:
+        res = CliRunner().invoke(app, ["explain", "maxon", "110045", str(p), "--direct", *args],
+                                 catch_exceptions=False, env={"COLUMNS": "200"})  # fmt: skip
+        assert res.exit_code == 0, res.output
+        return next(ln for ln in res.output.splitlines() if ln.startswith("Verdict"))
+
+    assert verdict() == (
+        "Verdict: rejected, within every limit but margin 1.1% < 10% on supply voltage (47.5 V of 48 V)"
+    )
+    assert verdict("--margin", "0") == "Verdict: feasible"
+    assert verdict("--margin", "0.01") == "Verdict: feasible"
