@@ -87,9 +87,9 @@ from motorsel.safetext import shown as _show
 __all__ = [  # check_filter and MAX_MOVE_FILE_BYTES live in move_checks and are part of this module's interface
     "LOAD_OPTIONS", "MAX_MOVE_FILE_BYTES", "SCHEMA", "CatalogFilter", "MoveRequest", "check_filter", "load_move",
     "override",
-    "parse_ambient", "parse_drive_mode", "parse_dwell", "parse_gear_ratio", "parse_kinds", "parse_limit", "parse_move",
-    "parse_move_text", "parse_nonnegative_quantity", "parse_objective", "parse_positive_quantity",
-    "parse_margin", "parse_ratio_range", "parse_series_resistance", "parse_top",
+    "parse_ambient", "parse_drive_mode", "parse_dwell", "parse_gear_ratio", "parse_kinds", "parse_limit",
+    "parse_margin", "parse_move", "parse_move_text", "parse_nonnegative_quantity", "parse_objective",
+    "parse_positive_quantity", "parse_ratio_range", "parse_series_resistance", "parse_top",
 ]  # fmt: skip
 
 #: The valid tables and keys of a move file (order = the order shown in messages).

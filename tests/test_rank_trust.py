@@ -52,7 +52,7 @@ def test_margin_out_of_range_names_file_line_field_value_and_range(written: str)
         parse_move_text(text, source="m.toml")
     assert str(exc.value) == (
         f"m.toml line {line}: [rank] margin = {written.replace(chr(34), chr(39))}: must be >= 0 and < 1 (the "
-        "headroom (limit - value) / limit each checked limit keeps, e.g. 0.1 or \"10 %\")"
+        'headroom (limit - value) / limit each checked limit keeps, e.g. 0.1 or "10 %")'
     )
 
 
@@ -60,7 +60,8 @@ def test_allow_unchecked_must_be_a_boolean() -> None:
     assert parse_move_text(SLOW + "allow_unchecked = true\n", source="m.toml").allow_unchecked is True
     with pytest.raises(MoveFileError) as exc:
         parse_move_text(SLOW + 'allow_unchecked = "yes"\n', source="m.toml")
-    assert str(exc.value) == f"m.toml line {SLOW.count(chr(10)) + 1}: [rank] allow_unchecked = 'yes': expected true or false"
+    line = SLOW.count("\n") + 1
+    assert str(exc.value) == f"m.toml line {line}: [rank] allow_unchecked = 'yes': expected true or false"
 
 
 def test_margin_rejection_names_the_binding_limit_and_is_not_a_limit_failure() -> None:

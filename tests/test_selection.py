@@ -131,7 +131,8 @@ def test_accepts_movespec_dict_and_request(move_file: Path) -> None:
              kinds=("gear", "gearhead", "direct")).to_json_dict()  # fmt: skip
     c = rank(
         {"load": {"inertia": "1.2 kg*cm^2", "distance": "90 deg", "time": "60 ms"},
-         "coupling": {"kinds": ["gear", "gearhead", "direct"]}, "drive": {"voltage_max": "48 V", "current_max": "10 A"}},
+         "coupling": {"kinds": ["gear", "gearhead", "direct"]},
+         "drive": {"voltage_max": "48 V", "current_max": "10 A"}},
         small_catalog(), top=0, include_infeasible=True,
     ).to_json_dict()  # fmt: skip
     from motorsel.export import finite  # nan (an unknown price, mass) never equals itself: compared as None

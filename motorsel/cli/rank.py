@@ -79,8 +79,8 @@ def rank_command(
     ] = None,
     kinds: Annotated[
         str | None,
-        typer.Option("--kinds", help="Couplings to rank, comma-separated: gearhead,direct (the default), gear (the ideal "
-                     "gear as a reference row).", show_default=False),
+        typer.Option("--kinds", help="Couplings to rank, comma-separated: gearhead,direct (the default), gear (the "
+                     "ideal gear as a reference row).", show_default=False),
     ] = None,
     vendor: Annotated[
         str | None, typer.Option("--vendor", help="Only these vendors, comma-separated.", show_default=False)
@@ -329,8 +329,8 @@ _BINDING_SHORT = {
     "supply voltage": "supply",
     "peak current": "current",
     "peak speed": "speed",
-    "gearhead peak torque": "gear torque",
-    "gearhead RMS torque": "gear T rms",
+    "gearhead peak torque": "gear T",
+    "gearhead RMS torque": "gear rms",
     "average motor dissipation": "heat",
     "winding temperature rise": "winding",
 }
@@ -493,7 +493,6 @@ def footer_text(result: RankResult) -> str:
     from rich.markup import escape
 
     from motorsel.core.engine import COUPLINGS
-
     from motorsel.rank_screen import listed_kinds
 
     r = result.engine
