@@ -17,12 +17,13 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "data" / "examples"
 runner = CliRunner()
 
 # example -> (vendor, part number, directions)
+# each example's #1 (issue 11: buyable couplings, fully checked candidates first) with its coupling
 CASES = {
-    "ball_screw_axis": ("FAULHABER", "3242G024CR", ["up"]),
-    "vertical_lift": ("FAULHABER", "3056K024B", ["up", "down"]),
-    "belt_axis": ("T-MOTOR", "G40_KV070", ["up"]),
-    "rack_gantry": ("Allied Motion", "HT02302-A00", ["up"]),
-    "robot_arm": ("maxon", "283838", ["up", "down"]),  # the warm winding ranks it first (docs/drives.md)
+    "ball_screw_axis": ("maxon", "272765", ["up"], ["--direct"]),
+    "vertical_lift": ("maxon", "236670", ["up", "down"], ["--direct"]),
+    "belt_axis": ("maxon", "283873", ["up"], ["--gearhead", "maxon", "223080"]),
+    "rack_gantry": ("maxon", "283873", ["up"], ["--gearhead", "maxon", "223080"]),
+    "robot_arm": ("maxon", "236670", ["up", "down"], ["--gearhead", "maxon", "166939"]),
 }
 
 
@@ -32,8 +33,9 @@ def run(*args: object):
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_each_axis_example_explains(bundled_db_url: str, tmp_path: Path, name: str) -> None:  # noqa: F811
-    vendor, part, dirs = CASES[name]
-    res = run(vendor, part, EXAMPLES / f"{name}.toml", "--json", "--out", tmp_path / "figs", "--db", bundled_db_url)
+    vendor, part, dirs, coupling = CASES[name]
+    res = run(vendor, part, EXAMPLES / f"{name}.toml", *coupling, "--json", "--out", tmp_path / "figs", "--db",
+              bundled_db_url)  # fmt: skip
     assert res.exit_code == 0, res.output
     names = [f"explain_{n}.{x}" for n in ("1_move", "2_speed_torque", "3_utilisation") for x in ("png", "svg")]
     assert sorted(p.name for p in (tmp_path / "figs").iterdir()) == names
