@@ -47,7 +47,7 @@ def test_table(runner: CliRunner, small: None, move_file: Path) -> None:
     assert res.exit_code == 0, res.output
     out = res.output
     assert "Move (" in out and "load power P_l = 11 W" in out
-    assert "Couplings ranked: ideal gear, gearhead, direct (ideal gear in 1..300); " in out  # MOVE_TOML asks for gear
+    assert "Couplings ranked: ideal gear (free in 1..300), gearhead, direct; " in out  # MOVE_TOML asks for gear
     assert ("supply ≤ 48 V; peak current ≤ 10 A; margin ≥ 10% on every checked limit, fully checked candidates first; "
             "objective rated.") in out  # fmt: skip
     assert "maxon 110045" in out and "ideal gear 33.6:1" in out

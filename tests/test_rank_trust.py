@@ -176,8 +176,8 @@ def test_table_shows_the_group_count_the_ratio_needed_and_the_binding_limit(tmp_
     first = next(i for i, ln in enumerate(lines) if "maxon 110045" in ln)
     assert re.match(rf"│\s*1 │ maxon 110045 +│ direct +│ +{ideal['gear_ratio']:.3g}:1 │", lines[first])
     assert re.search(r"│ +1% │", lines[first]) and re.search(r"│ +supply │", lines[first + 1])
-    assert ("Couplings ranked: gearhead, direct (ratio needed: the ideal gear's, 1..300); supply ≤ 48 V; peak "
-            "current ≤ 10 A; margin ≥ 0% on every checked limit, fully checked candidates first; objective "
+    assert ("Couplings ranked: gearhead, direct; ratio needed: each motor's ideal gear (free in 1..300); supply ≤ "
+            "48 V; peak current ≤ 10 A; margin ≥ 0% on every checked limit, fully checked candidates first; objective "
             "rated.") in out  # fmt: skip
     assert ("8 candidates evaluated (gearhead 4, direct 4; and the ideal gear of each motor for the ratio needed, "
             "not ranked: 4); 4 feasible; 3 motors ranked; 3 shown (--top 15; 0 = all), a ranked motor's best "

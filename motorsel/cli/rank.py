@@ -461,7 +461,8 @@ def header_text(result: RankResult) -> str:
         shape = {"trapezoid": acc, "s-curve": f"{acc}, jerk {m.jerk_fraction:.3g}"}
         limits.append(f"[bold]prescribed {m.profile}[/]{shape.get(m.profile, '')} (not the time-optimal move)")
     if m.series_resistance == "auto":
-        limits.append("series resistance: auto")
+        limits.append("series resistance: auto" + (" (sized to meet a limit exactly: a candidate that needs one "
+                                                   "is short of any margin)" if req.margin > 0 else ""))  # fmt: skip
     elif m.series_resistance == "rho":
         limits.append(f"series resistance rho = {_g(m.series_value)}")
     elif m.series_resistance == "ohm":
@@ -476,11 +477,12 @@ def header_text(result: RankResult) -> str:
     from motorsel.rank_screen import listed_kinds
 
     ranked = listed_kinds(req)
-    ideal = (f"ideal gear in {_g(m.ratio_min)}..{_g(m.ratio_max)}" if "gear" in ranked else
-             f"ratio needed: the ideal gear's, {_g(m.ratio_min)}..{_g(m.ratio_max)}")  # fmt: skip
+    free = f"free in {_g(m.ratio_min)}..{_g(m.ratio_max)}"
+    names = [f"ideal gear ({free})" if k == "gear" else k for k in ranked]
+    ideal = "" if "gear" in ranked else f"; ratio needed: each motor's ideal gear ({free})"
     checked = "" if req.allow_unchecked else ", fully checked candidates first"
     parts.append(
-        f"Couplings ranked: {', '.join(k if k != 'gear' else 'ideal gear' for k in ranked)} ({ideal}); "
+        f"Couplings ranked: {', '.join(names)}{ideal}; "
         + "; ".join(limits)
         + f"; margin ≥ {100 * req.margin:.3g}% on every checked limit{checked}; objective [bold]{m.objective}[/]."
     )
