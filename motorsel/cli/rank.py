@@ -36,7 +36,8 @@ def rank_command(
     move_file: Annotated[Path, typer.Argument(metavar="MOVE.toml", help="The move file (TOML).", show_default=False)],
     top: Annotated[
         str | None,
-        typer.Option("--top", "-n", help="Show the best N (0 = all; default: the file's, else 15).", metavar="N"),
+        typer.Option("--top", "-n", help="Show the best N motors (--expand: rows; 0 = all; default: the file's, "
+                     "else 15).", metavar="N"),
     ] = None,
     objective: Annotated[
         str | None,
@@ -114,6 +115,10 @@ def rank_command(
     and forces); optional \\[coupling], \\[drive], \\[duty], \\[filter] (vendors, kinds, mass and price limits)
     and \\[rank].  Every table and key, with units and defaults: docs/move-file.md; examples in data/examples/.
     Command-line options override the file; values with units are quoted text such as "48 V".
+
+    By default it lists buyable couplings (catalogue gearheads, direct drive), one row per motor with its best
+    coupling, the ratio its ideal gear would have, and the binding limit's margin; every checked limit keeps 10 %
+    headroom (--margin), and candidates with a limit not checked come after the fully checked ones.
 
     Example: motorsel rank data/examples/pick_and_place.toml --top 10 --voltage-max "24 V" --time "50 ms"
     """
