@@ -53,7 +53,7 @@ def export(result: RankResult, path: str | Path) -> Path:
     Parameters
     ----------
     result : RankResult
-        The ranking (its listed candidates are written, see ``RankResult.indices``).
+        The ranking (its listed candidates are written, see ``RankResult.member_indices``).
     path : str or Path
         Target file; its directory must exist.
 
@@ -128,7 +128,7 @@ def candidate_table(result: RankResult, *, engineering: bool = False) -> tuple[l
 
 def _table(result: RankResult, engineering: bool) -> tuple[list[str], list[tuple[str, str, str]], list[list[Any]]]:
     """Header, ``(key, SI unit, unit shown)`` per column, rows."""
-    cols, units = result.flat_columns(result.indices())
+    cols, units = result.flat_columns(result.member_indices())
     header: list[str] = []
     meta: list[tuple[str, str, str]] = []
     factors: list[float] = []

@@ -218,3 +218,31 @@ def test_explain_verdict_on_the_margin(tmp_path: Path, small: None) -> None:
     )
     assert verdict("--margin", "0") == "Verdict: feasible"
     assert verdict("--margin", "0.01") == "Verdict: feasible"
+
+
+# ---- the files and the picture -------------------------------------------------------------------------------
+
+
+def test_csv_export_carries_the_json_candidates_of_the_motors_shown(tmp_path: Path) -> None:
+    import csv
+
+    from motorsel.export import export
+
+    r = _rank(SLOW)
+    with export(r, tmp_path / "out.csv").open(encoding="utf-8", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [(row["part_number"], row["coupling"], row["best_of_motor"]) for row in rows] == [
+        ("110045", "gear", "True"),
+        ("148867", "gear", "True"), ("148867", "direct", "False"), ("148867", "gearhead", "False"),
+        ("597974", "gear", "True"), ("597974", "direct", "False"),
+    ]  # fmt: skip
+    assert [row["motor_rank"] for row in rows] == ["1", "2", "2", "2", "3", "3"]
+
+
+def test_shortlist_numbers_are_the_tables_hash_column() -> None:
+    from motorsel.plots.shortlist import shortlist_data
+
+    grouped = shortlist_data(_rank(SLOW))["series"]["gear"]
+    assert (grouped["rank"], grouped["label"]) == ([1, 2, 3], ["maxon 110045", "maxon 148867", "maxon 597974"])
+    expanded = shortlist_data(_rank(SLOW, expand=True))["series"]
+    assert expanded["gear"]["rank"] == [1, 2, 5] and expanded["direct"]["rank"] == [3, 6]

@@ -60,6 +60,9 @@ def shortlist_data(result: RankResult, kind: str = "power") -> dict[str, Any]:
         x, y = r.motor_dissipation_avg[idx], r.min_move_time[idx]
     out: dict[str, Any] = {"kind": kind, "series": {}}
     coupling = np.asarray(cols["coupling"], dtype=object)
+    # the table's "#": the motor's place (one row per motor), or the coupling's with --expand; none when rejected
+    place = cols["rank"] if result.request.expand else cols["motor_rank"]
+    place = [p if f else None for p, f in zip(place, cols["feasible"], strict=True)]
     for name in MARKERS:
         sel = coupling == name
         if not sel.any():
@@ -67,7 +70,7 @@ def shortlist_data(result: RankResult, kind: str = "power") -> dict[str, Any]:
         out["series"][name] = {
             "x": np.asarray(x[sel], dtype=float),
             "y": np.asarray(y[sel], dtype=float),
-            "rank": [cols["rank"][i] for i in np.flatnonzero(sel)],
+            "rank": [place[i] for i in np.flatnonzero(sel)],
             "label": [f"{cols['vendor'][i]} {cols['part_number'][i]}" for i in np.flatnonzero(sel)],
             "short": [
                 _short(
