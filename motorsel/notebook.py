@@ -263,6 +263,8 @@ def rank_html(result: Any, rows: int = HTML_ROWS) -> str:
         for i in range(len(shown)):
             c = {k: v[i] for k, v in data.items()}
             row = [fill(c) for _, fill in cols]
+            if not result.request.expand and c["feasible"] and headers[0] == "#":  # one row per motor: its place
+                row[0] = str(c["motor_rank"])
             if with_reasons:
                 row.append("; ".join(visible(t, layout=False) for t in c["reasons"]))
             body.append(row)

@@ -246,3 +246,10 @@ def test_shortlist_numbers_are_the_tables_hash_column() -> None:
     assert (grouped["rank"], grouped["label"]) == ([1, 2, 3], ["maxon 110045", "maxon 148867", "maxon 597974"])
     expanded = shortlist_data(_rank(SLOW, expand=True))["series"]
     assert expanded["gear"]["rank"] == [1, 2, 5] and expanded["direct"]["rank"] == [3, 6]
+
+
+def test_notebook_table_numbers_the_motors() -> None:
+    from motorsel.notebook import rank_html
+
+    assert re.findall(r"<tr><td>(\d+)</td>", rank_html(_rank(SLOW))) == ["1", "2", "3"]
+    assert re.findall(r"<tr><td>(\d+)</td>", rank_html(_rank(SLOW, expand=True))) == ["1", "2", "3", "4", "5", "6"]
