@@ -252,10 +252,16 @@ class RankResult:
         return listed(self.request, self.engine)
 
     @functools.cached_property
+    def _order(self) -> np.ndarray:
+        """The engine's ``order`` restricted to the couplings ranked (already so after :func:`screen`)."""
+        order = np.asarray(self.engine.order, dtype=np.int64)
+        return order[self._listed[order]]
+
+    @functools.cached_property
     def groups(self) -> Groups:
         """The ranking by motor (:func:`motorsel.rank_screen.groups`): each candidate's motor rank, whether it
         is its motor's best coupling, the count of the motor's other feasible couplings, the required ratio."""
-        return groups(self.engine, len(self.catalog.motors))
+        return groups(dataclasses.replace(self.engine, order=self._order), len(self.catalog.motors))
 
     @property
     def motors_ranked(self) -> int:
@@ -294,7 +300,7 @@ class RankResult:
         coupling (``request.expand``: every coupling) -- then (with ``include_infeasible``) the rejected ones,
         closest to feasible (largest margin) first; cut to ``top`` (default :attr:`top`; 0 = all)."""
         r = self.engine
-        idx = np.asarray(r.order if self.request.expand else self.groups.heads, dtype=np.int64)
+        idx = np.asarray(self._order if self.request.expand else self.groups.heads, dtype=np.int64)
         if self.include_infeasible:
             bad = np.flatnonzero(~r.feasible & self._listed)
             hard = (r.reasons[bad] & np.uint32(eng.BAD_DATA | eng.FLAGGED)) != 0
@@ -311,7 +317,7 @@ class RankResult:
         if self.request.expand:
             return idx
         r = self.engine
-        order = np.asarray(r.order, dtype=np.int64)
+        order = self._order
         heads = idx[r.feasible[idx]]
         where = {int(m): k for k, m in enumerate(r.motor_index[heads])}
         place = np.array([where.get(int(m), -1) for m in r.motor_index[order]], dtype=np.int64)
@@ -345,7 +351,7 @@ class RankResult:
         pis = np.where(has_gh, pi, 0)
         feasible = r.feasible[idx]
         rank_of = np.zeros(len(r), dtype=np.int64)
-        rank_of[r.order] = np.arange(1, len(r.order) + 1)
+        rank_of[self._order] = np.arange(1, len(self._order) + 1)
         ranks = rank_of[idx]
 
         def gh(arr: np.ndarray) -> list[Any]:
@@ -355,7 +361,7 @@ class RankResult:
             return [str(v) if h else None for v, h in zip(vals, has_gh, strict=True)]
 
         cols: dict[str, list[Any]] = {
-            "rank": [int(k) if f else None for k, f in zip(ranks, feasible, strict=True)],
+            "rank": [int(k) if f and k > 0 else None for k, f in zip(ranks, feasible, strict=True)],
             "vendor": [str(v) for v in m.vendor[mi]],
             "part_number": [str(v) for v in m.part_number[mi]],
             "coupling": [eng.COUPLINGS[int(c)] for c in r.coupling[idx]],
@@ -501,7 +507,7 @@ class RankResult:
 
         if all_candidates:
             r = self.engine
-            idx = np.concatenate([r.order, np.flatnonzero(~r.feasible & self._listed)])
+            idx = np.concatenate([self._order, np.flatnonzero(~r.feasible & self._listed)])
         else:
             idx = self.member_indices()
         cols, units = self.flat_columns(idx)
