@@ -149,6 +149,11 @@ ISSUE_KEYS = [
     "mass",
     "price",
     "price_currency",
+    # issue 11 "buyable first": the motor's required ratio and the ranking by motor
+    "required_ratio",
+    "motor_rank",
+    "best_of_motor",
+    "more_couplings",
     # issue 10: the datasheet ratings and the drive, in every output
     "drive_mode",
     "profile",
@@ -170,6 +175,9 @@ MOVE_TOML = """\
 inertia = "1.2 kg*cm^2"
 distance = "90 deg"
 time = "60 ms"
+
+[coupling]  # the ideal gear asked for as rows (issue 11: rank lists only buyable couplings by default)
+kinds = ["gear", "gearhead", "direct"]
 
 [drive]
 voltage_max = "48 V"

@@ -16,6 +16,7 @@ from motorsel.cli._common import (
     DistanceOption,
     InertiaOption,
     JsonOption,
+    MarginOption,
     MassOption,
     TimeOption,
     cli_errors,
@@ -35,7 +36,8 @@ def rank_command(
     move_file: Annotated[Path, typer.Argument(metavar="MOVE.toml", help="The move file (TOML).", show_default=False)],
     top: Annotated[
         str | None,
-        typer.Option("--top", "-n", help="Show the best N (0 = all; default: the file's, else 15).", metavar="N"),
+        typer.Option("--top", "-n", help="Show the best N motors (--expand: rows; 0 = all; default: the file's, "
+                     "else 15).", metavar="N"),
     ] = None,
     objective: Annotated[
         str | None,
@@ -46,6 +48,16 @@ def rank_command(
     ] = False,
     include_flagged: Annotated[
         bool, typer.Option("--include-flagged", help="Also rank motors whose datasheet failed a consistency check.")
+    ] = False,
+    margin: MarginOption = None,
+    allow_unchecked: Annotated[
+        bool,
+        typer.Option("--allow-unchecked", help="Rank candidates with limits not checked among the checked ones "
+                     "(default: after them)."),
+    ] = False,
+    expand: Annotated[
+        bool, typer.Option("--expand", help="List every coupling of a motor as its own row (default: one row per "
+                           "motor, its best coupling).")
     ] = False,
     voltage_max: Annotated[
         str | None, typer.Option("--voltage-max", help='Supply voltage limit, e.g. "48 V".', show_default=False)
@@ -68,7 +80,8 @@ def rank_command(
     ] = None,
     kinds: Annotated[
         str | None,
-        typer.Option("--kinds", help="Couplings, comma-separated: gear,gearhead,direct.", show_default=False),
+        typer.Option("--kinds", help="Couplings to rank, comma-separated: gearhead,direct (the default), gear (the "
+                     "ideal gear as a reference row).", show_default=False),
     ] = None,
     vendor: Annotated[
         str | None, typer.Option("--vendor", help="Only these vendors, comma-separated.", show_default=False)
@@ -103,6 +116,10 @@ def rank_command(
     and \\[rank].  Every table and key, with units and defaults: docs/move-file.md; examples in data/examples/.
     Command-line options override the file; values with units are quoted text such as "48 V".
 
+    By default it lists buyable couplings (catalogue gearheads, direct drive), one row per motor with its best
+    coupling, the ratio its ideal gear would have, and the binding limit's margin; every checked limit keeps 10 %
+    headroom (--margin), and candidates with a limit not checked come after the fully checked ones.
+
     Example: motorsel rank data/examples/pick_and_place.toml --top 10 --voltage-max "24 V" --time "50 ms"
     """
     _rank(**locals())
@@ -114,6 +131,9 @@ def _rank(
     objective: str | None,
     include_infeasible: bool,
     include_flagged: bool,
+    margin: str | None,
+    allow_unchecked: bool,
+    expand: bool,
     voltage_max: str | None,
     current_max: str | None,
     drive: str | None,
@@ -144,6 +164,12 @@ def _rank(
         opts["objective"] = mv.parse_objective(objective, "--objective")
     if include_flagged:
         opts["include_flagged"] = True
+    if margin is not None:
+        opts["margin"] = mv.parse_margin(margin, "--margin")
+    if allow_unchecked:
+        opts["allow_unchecked"] = True
+    if expand:
+        opts["expand"] = True
     if voltage_max is not None:
         opts["voltage_max"] = mv.parse_limit(voltage_max, "voltage", "--voltage-max", "voltage_max")
     if current_max is not None:
@@ -276,6 +302,7 @@ _COLUMNS: tuple[tuple[str, str], ...] = (
     ("#", "right"),
     ("motor", "left"),
     ("coupling", "left"),
+    ("ratio\nneeded", "right"),
     ("eta", "right"),
     ("fit", "right"),
     ("tau_s", "right"),
@@ -299,8 +326,19 @@ def columns(result: RankResult) -> tuple[tuple[str, str], ...]:
     speed, force = ("v peak\nm/s", "F peak\nN") if ax.linear else ("ω peak\nrpm", "T peak\nN·m")
     axis = ((speed, "right"), (force, "right"), ("T load\nmN·m", "right"), ("J ratio", "right"),
             ("load\nshare", "right"))  # fmt: skip
-    return _COLUMNS[:3] + axis + _COLUMNS[8:]
+    return _COLUMNS[:4] + axis + _COLUMNS[9:]
 
+
+# Short labels of the binding limit in the margin column (``binding_limit`` spells it out).
+_BINDING_SHORT = {
+    "supply voltage": "supply",
+    "peak current": "current",
+    "peak speed": "speed",
+    "gearhead peak torque": "gear T",
+    "gearhead RMS torque": "gear rms",
+    "average motor dissipation": "heat",
+    "winding temperature rise": "winding",
+}
 
 # Short labels for the ``unchecked`` bits shown in the table (the footer spells them out).
 _UNCHECKED_SHORT = {
@@ -319,10 +357,13 @@ _UNCHECKED_SHORT = {
 
 def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> list[list[str]]:
     """The table cells (human units: ms, W, V, A) for candidates ``idx`` (engine indices)."""
+    import math
+
     from rich.markup import escape as e
 
     cols = result.columns(idx)
     unchecked = result.engine.unchecked[idx]
+    grouped = not result.request.expand
     rows = []
     for i in range(len(idx)):
         c = {k: v[i] for k, v in cols.items()}
@@ -338,9 +379,15 @@ def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> l
             coupling = "direct"
         if c["rho"] > 0:
             coupling += f"\n+ {_g(c['series_resistance'])} Ω (rho {_g(c['rho'])})"
-        rank = str(c["rank"]) if c["rank"] is not None else "[red]✗[/]"
+        if grouped and c["feasible"] and c["more_couplings"]:
+            coupling += f"\n[dim]+{c['more_couplings']} more[/]"
+        place = c["motor_rank"] if grouped else c["rank"]
+        rank = str(place) if c["feasible"] and place is not None else "[red]✗[/]"
         pct = 100 * c["margin"] if not c["feasible"] else max(100 * c["margin"], 0.0)
         margin = f"{pct:.2g}%" if 0 < abs(pct) < 1 else f"{pct + 0.0:.0f}%"  # never "-0%"
+        if c["binding_limit"]:
+            margin += f"\n{_BINDING_SHORT.get(c['binding_limit'], c['binding_limit'])}"
+        needed = f"{_g(c['required_ratio'])}:1" if math.isfinite(c["required_ratio"]) else "–"
         if result.move.axis is None:
             middle = [f"{c['eta']:.3f}", f"{c['fit']:.3g}", _g(c["tau_s"]), _g(1e3 * c["T_m"]), _g(c["P_m"])]
         else:
@@ -356,6 +403,7 @@ def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> l
             rank,
             motor,
             coupling,
+            needed,
             *middle,
             _g(c["voltage"]),
             _g(c["peak_current"]),
@@ -418,7 +466,8 @@ def header_text(result: RankResult) -> str:
         shape = {"trapezoid": acc, "s-curve": f"{acc}, jerk {m.jerk_fraction:.3g}"}
         limits.append(f"[bold]prescribed {m.profile}[/]{shape.get(m.profile, '')} (not the time-optimal move)")
     if m.series_resistance == "auto":
-        limits.append("series resistance: auto")
+        limits.append("series resistance: auto" + (" (sized to meet a limit exactly: a candidate that needs one "
+                                                   "is short of any margin)" if req.margin > 0 else ""))  # fmt: skip
     elif m.series_resistance == "rho":
         limits.append(f"series resistance rho = {_g(m.series_value)}")
     elif m.series_resistance == "ohm":
@@ -430,10 +479,17 @@ def header_text(result: RankResult) -> str:
     elif m.dwell is not None:
         limits.append("winding at its cycle's temperature")
     parts += [f"[dim]Note: {escape(note)}[/]" for note in req.notes]  # what the move file left to a default
+    from motorsel.rank_screen import listed_kinds
+
+    ranked = listed_kinds(req)
+    free = f"free in {_g(m.ratio_min)}..{_g(m.ratio_max)}"
+    names = [f"ideal gear ({free})" if k == "gear" else k for k in ranked]
+    ideal = "" if "gear" in ranked else f"; ratio needed: each motor's ideal gear ({free})"
+    checked = "" if req.allow_unchecked else ", fully checked candidates first"
     parts.append(
-        f"Couplings {', '.join(m.kinds)} (free gear {_g(m.ratio_min)}..{_g(m.ratio_max)}); "
+        f"Couplings ranked: {', '.join(names)}{ideal}; "
         + "; ".join(limits)
-        + f"; objective [bold]{m.objective}[/]."
+        + f"; margin ≥ {100 * req.margin:.3g}% on every checked limit{checked}; objective [bold]{m.objective}[/]."
     )
     return "\n".join(parts)
 
@@ -444,20 +500,30 @@ def footer_text(result: RankResult) -> str:
     from rich.markup import escape
 
     from motorsel.core.engine import COUPLINGS
+    from motorsel.rank_screen import listed_kinds
 
     r = result.engine
-    per_kind = ", ".join(
-        f"{k} {int(np.count_nonzero(r.coupling == i))}" for i, k in enumerate(COUPLINGS) if k in result.move.kinds
-    )
+    ranked = listed_kinds(result.request)
+    counts = {k: int(np.count_nonzero(r.coupling == i)) for i, k in enumerate(COUPLINGS) if np.any(r.coupling == i)}
+    per_kind = ", ".join(f"{k} {n}" for k, n in counts.items() if k in ranked)
+    if "gear" in counts and "gear" not in ranked:
+        per_kind += f"; and the ideal gear of each motor for the ratio needed, not ranked: {counts['gear']}"
     shown = len(result.indices())
-    lines = [
-        f"{result.evaluated} candidates evaluated ({per_kind}); {result.feasible} feasible; {shown} shown"
-        + ("" if result.top == 0 else f" (--top {result.top}; 0 = all)")
-        + "."
-    ]
+    top = "" if result.top == 0 else f" (--top {result.top}; 0 = all)"
+    if result.request.expand:
+        listing = f"{shown} shown{top}"
+    else:
+        n = result.motors_ranked
+        listing = (f"{n} motor{'' if n == 1 else 's'} ranked; {shown} shown{top}, a ranked motor's best coupling per "
+                   "row (--expand: every coupling)")  # fmt: skip
+    lines = [f"{result.evaluated} candidates evaluated ({per_kind}); {result.feasible} feasible; {listing}."]
+    feasible = r.order
+    if not result.request.allow_unchecked and np.any(r.unchecked[feasible] != 0) and np.any(r.unchecked[feasible] == 0):
+        lines.append("Candidates with a limit not checked rank after the fully checked ones (--allow-unchecked: "
+                     "together).")  # fmt: skip
     rejected = result.rejected_by_reason()
     if rejected:
-        lines.append("Rejected: " + "; ".join(f"{reason}: {n}" for reason, n in rejected.items()) + ".")
+        lines.append("Rejected: " + "; ".join(f"{escape(reason)}: {n}" for reason, n in rejected.items()) + ".")
     unchecked = result.unchecked_by_reason()
     if unchecked:
         lines.append(
