@@ -23,6 +23,7 @@ import dataclasses
 import numpy as np
 
 from motorsel.core import engine as eng
+from motorsel.core.limits import LIMIT_RTOL
 from motorsel.move import MoveRequest
 
 #: Reason bit of a candidate within every limit but not with the required margin (above the engine's bits).
@@ -32,9 +33,19 @@ MARGIN_TEXT = "margin below the required headroom ([rank] margin)"
 _GEAR = eng.COUPLINGS.index("gear")
 
 
-def evaluated_spec(request: MoveRequest) -> eng.MoveSpec:
-    """The request's move with the ideal gear among the kinds evaluated (for the required ratio)."""
+def engine_spec(request: MoveRequest) -> eng.MoveSpec:
+    """The request's move as the engine evaluates it: series resistance ``"auto"`` sized for the request's
+    margin (``MoveSpec.series_margin``)."""
     spec = request.spec
+    if spec.series_resistance == "auto" and spec.series_margin != request.margin:
+        spec = dataclasses.replace(spec, series_margin=request.margin)
+    return spec
+
+
+def evaluated_spec(request: MoveRequest) -> eng.MoveSpec:
+    """The request's move (:func:`engine_spec`) with the ideal gear among the kinds evaluated (for the required
+    ratio)."""
+    spec = engine_spec(request)
     if "gear" in spec.kinds:
         return spec
     return dataclasses.replace(spec, kinds=tuple(k for k in eng.COUPLINGS if k == "gear" or k in spec.kinds))
@@ -55,7 +66,9 @@ def listed(request: MoveRequest, res: eng.EngineResult) -> np.ndarray:
 def screen(request: MoveRequest, res: eng.EngineResult) -> eng.EngineResult:
     """The engine's result with the margin rejections in ``reasons`` / ``feasible`` and ``order`` holding only
     the listed candidates, fully checked ones first (unless ``request.allow_unchecked``)."""
-    short = res.feasible & (res.margin < request.margin) if request.margin > 0 else np.zeros(len(res), dtype=bool)
+    # (within the limit checks' rounding: "auto" sizes a resistor to the margin exactly)
+    short = res.feasible & (res.margin < request.margin - LIMIT_RTOL) if request.margin > 0 else np.zeros(len(res),
+                                                                                                          dtype=bool)
     reasons = res.reasons | np.where(short, np.uint32(MARGIN), np.uint32(0)).astype(np.uint32)
     feasible = reasons == 0
     order = np.asarray(res.order, dtype=np.int64)

@@ -58,3 +58,27 @@ def test_auto_rho_is_the_smallest_feasible_rho(bundled_catalog, objective: str) 
     assert not np.any(any_grid[none])
     # the three candidates of the issue
     assert np.all(auto.feasible[real & any_grid])
+
+
+def test_auto_rho_is_sized_for_the_margin(bundled_catalog, margin: float = 0.1) -> None:  # noqa: F811
+    """With ``series_margin`` (the ranking's ``[rank] margin``), "auto" is the smallest resistor with that headroom
+    on every limit: at it the margin holds, and 0.5 % less resistance (in ``1 + rho``) loses it; a candidate it
+    finds none for has no grid rho with the margin either."""
+    cat = _sample(bundled_catalog, 300, seed=11)
+    move = dataclasses.replace(PICK, series_margin=margin, winding_temperature=373.15)
+    auto = evaluate(move, cat)
+    real = (auto.reasons & (BAD_DATA | FLAGGED)) == 0
+    sized = np.flatnonzero(real & auto.feasible & (auto.rho > 0))
+    assert sized.size >= 10
+    assert np.all(auto.margin[sized] >= margin - 1e-9)
+    rng = np.random.default_rng(3)
+    for j in rng.choice(sized, 8, replace=False):
+        below = (1.0 + auto.rho[j]) * (1.0 - 5e-3) - 1.0
+        r = evaluate(dataclasses.replace(move, series_resistance="rho", series_value=float(below)), cat)
+        assert not (r.feasible[j] and r.margin[j] >= margin - 1e-9)
+    none = np.flatnonzero(real & ((auto.reasons & NO_SERIES_RESISTANCE) != 0))
+    assert none.size >= 10
+    grid = np.geomspace(1e-3, 1e3, 41)
+    for rho in grid:
+        r = evaluate(dataclasses.replace(move, series_resistance="rho", series_value=float(rho)), cat)
+        assert not np.any(r.feasible[none] & (r.margin[none] >= margin - 1e-9))

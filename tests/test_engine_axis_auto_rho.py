@@ -92,3 +92,19 @@ def test_free_gear_auto_rho_is_the_boundary_at_its_ratio(sample: CatalogArrays) 
         s = Setup(move, built, rho)
         c = checks(s, s.take(need), auto.gear_ratio[need], move.move_time)
         assert np.all((c["reasons"] == 0) == expect), scale
+
+
+def test_auto_rho_is_sized_for_the_margin(sample: CatalogArrays) -> None:
+    """With ``series_margin``, "auto" on the axis is a resistor with that headroom on every limit, and 0.5 % less
+    (in ``1 + rho``) loses it."""
+    margin = 0.1
+    move = dataclasses.replace(MOVE, series_margin=margin, winding_temperature=373.15)
+    auto = evaluate(move, sample)
+    real = (auto.reasons & (BAD_DATA | FLAGGED)) == 0
+    sized = np.flatnonzero(real & auto.feasible & (auto.rho > 0))
+    assert sized.size >= 3
+    assert np.all(auto.margin[sized] >= margin - 1e-9)
+    for j in sized[:8]:
+        below = (1.0 + auto.rho[j]) * (1.0 - 5e-3) - 1.0
+        r = evaluate(dataclasses.replace(move, series_resistance="rho", series_value=float(below)), sample)
+        assert not (r.feasible[j] and r.margin[j] >= margin - 1e-9)

@@ -466,8 +466,8 @@ def header_text(result: RankResult) -> str:
         shape = {"trapezoid": acc, "s-curve": f"{acc}, jerk {m.jerk_fraction:.3g}"}
         limits.append(f"[bold]prescribed {m.profile}[/]{shape.get(m.profile, '')} (not the time-optimal move)")
     if m.series_resistance == "auto":
-        limits.append("series resistance: auto" + (" (sized to meet a limit exactly: a candidate that needs one "
-                                                   "is short of any margin)" if req.margin > 0 else ""))  # fmt: skip
+        limits.append("series resistance: auto" + (f" (sized for the {100 * req.margin:.3g} % margin)"
+                                                   if req.margin > 0 else ""))  # fmt: skip
     elif m.series_resistance == "rho":
         limits.append(f"series resistance rho = {_g(m.series_value)}")
     elif m.series_resistance == "ohm":

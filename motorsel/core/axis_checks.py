@@ -77,7 +77,7 @@ class Setup:
         )  # fmt: skip
         onep = 1.0 + self.rho
         if move.voltage_max is None:
-            k_max = onep.copy()  # at most the nominal voltage across the motor: U <= (1 + rho) V_n
+            k_max = onep * move.supply_fraction  # at most the nominal voltage across the motor: U <= (1 + rho) V_n
         else:
             k_max = move.voltage_max / p.nominal_voltage
             k_max = np.where(np.isfinite(p.winding_limit), k_max, np.minimum(k_max, onep))  # overdrive rule
@@ -308,7 +308,8 @@ def checks(s: Setup, sub: Sub, ratio: FloatArray, move_time: FloatArray | float)
     else:
         rise = (p_move - dissipation) * p.winding_rth[idx] * x + dissipation * p.winding_rth_total[idx]
     v_n = p.nominal_voltage[idx]
-    voltage_limit = np.full(idx.size, move.voltage_max) if move.voltage_max is not None else onep * v_n
+    voltage_limit = (np.full(idx.size, move.voltage_max) if move.voltage_max is not None
+                     else move.supply_fraction * onep * v_n)  # fmt: skip
     current_limit = np.full(idx.size, np.inf if move.current_max is None else move.current_max)
     margin = np.full(idx.size, np.inf)
     heads = {}

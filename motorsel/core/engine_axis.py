@@ -32,6 +32,7 @@ Pure: numpy and :mod:`motorsel.core` only; SI.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +43,7 @@ from motorsel.core.axis_fastest import fastest_ratio
 from motorsel.core.axis_rho import auto_rho
 from motorsel.core.candidates import GEAR, Built, build
 from motorsel.core.catalog_arrays import CatalogArrays
+from motorsel.core.limits import tightened
 from motorsel.core.load import LoadForces
 from motorsel.core.motor import LinearMotor
 from motorsel.core.moves import bangbang
@@ -118,7 +120,15 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
     c = checks(s, s.take(ok), ratio[ok], move.move_time)
     no_rho = np.zeros(n, dtype=bool)
     if move.series_resistance == "auto":  # the smallest resistor that makes each candidate feasible
-        rho_ok, fails = auto_rho(move, built, ok, ratio[ok], c["reasons"])
+        # with the headroom asked (move.series_margin): on the limits scaled by 1 - margin
+        p_a, move_a = tightened(built.params, move, move.series_margin)
+        built_a = built if move_a is move else dataclasses.replace(built, params=p_a)
+        reasons_a = c["reasons"]
+        if move_a is not move:
+            s_a = Setup(move_a, built_a)
+            reasons_a = checks(s_a, s_a.take(ok), ratio[ok], move.move_time)["reasons"]
+        rho_ok, fails = auto_rho(move_a, built_a, ok, ratio[ok], reasons_a)
+        fails &= c["reasons"] != 0  # (feasible without one, but short of the headroom: the ranking says so)
         if np.any(rho_ok > 0.0):
             rho = np.zeros(n)
             rho[ok] = rho_ok

@@ -14,7 +14,7 @@ from motorsel.core import engine_rho, inductance, optimum, theory
 from motorsel.core.candidates import build
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.core.engine_rho import RHO_MAX  # noqa: F401  (re-exported: axis_rho)
-from motorsel.core.limits import LIMIT_RTOL, MOVE_LIMIT_BITS, Candidates, check, operating_point
+from motorsel.core.limits import LIMIT_RTOL, MOVE_LIMIT_BITS, Candidates, check, operating_point, tightened
 from motorsel.core.numerics import FloatArray, ln_cosh_over_sq
 from motorsel.core.shortest import fastest_ratio, longest_distance, shortest_time
 from motorsel.core.spec import (
@@ -102,7 +102,8 @@ def _block(
     onep = 1.0 + rho
     tau_s = tau / onep
     p_ms = p_m * onep
-    k_max = move.voltage_max / (onep * p.nominal_voltage) if move.voltage_max is not None else np.ones_like(tau)
+    k_max = (move.voltage_max / (onep * p.nominal_voltage) if move.voltage_max is not None
+             else np.full_like(tau, move.supply_fraction))  # fmt: skip
     bound = k_max * k_max * p_ms / p_l
 
     # ---- eta: fixed ratio, or the (constrained) optimum of the free gear
@@ -162,7 +163,8 @@ def _block(
     fit_opt = theory.psi(fit_objective, eta_opt, tau_s, 1.0 - eta_opt)
     fit = np.maximum(fit_psi / fit_opt, 1.0)  # >= 1 mathematically; clamp the last-ulp rounding
     reasons, margin = check(p, op, rho, move, bits)
-    voltage_limit = np.full_like(tau, move.voltage_max) if move.voltage_max is not None else onep * p.nominal_voltage
+    voltage_limit = (np.full_like(tau, move.voltage_max) if move.voltage_max is not None
+                     else move.supply_fraction * onep * p.nominal_voltage)  # fmt: skip
     current_limit = np.full_like(tau, np.inf if move.current_max is None else move.current_max)
     return {
         **{name: op[name] for name in _OP_OUTPUTS},
@@ -312,10 +314,15 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
     out = _run(eval_params, rho_in, move, fit_objective, fit_objective)
     extra = np.zeros(n, dtype=np.uint32)
     if move.series_resistance == "auto":
+        # sized for the headroom asked (move.series_margin): on the limits scaled by 1 - margin
+        p_a, move_a = tightened(eval_params, move, move.series_margin)
+        reasons_a = out["reasons"] if move_a is move else _run(p_a, rho_in, move_a, fit_objective, fit_objective)[
+            "reasons"]  # fmt: skip
         rho_auto, no_rho = engine_rho.auto_rho(
-            eval_params, move, np.where(valid, out["reasons"], 0).astype(np.uint32),
-            lambda c, r, bits=MOVE_LIMIT_BITS: _run(c, r, move, fit_objective, fit_objective, bits),
+            p_a, move_a, np.where(valid, reasons_a, 0).astype(np.uint32),
+            lambda c, r, bits=MOVE_LIMIT_BITS: _run(c, r, move_a, fit_objective, fit_objective, bits),
         )  # fmt: skip
+        no_rho &= out["reasons"] != 0  # (feasible without one, but short of the headroom: the ranking says so)
         need = np.flatnonzero(rho_auto > 0.0)
         if need.size:
             redo = _run(eval_params.take(need), rho_auto[need], move, fit_objective, fit_objective)

@@ -12,6 +12,7 @@ Pure: numpy and :mod:`motorsel.core` only; SI.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -76,7 +77,7 @@ def voltage_scale_limit(c: Candidates, rho: FloatArray, move: MoveSpec) -> Float
     checked (a motor is never driven above its nominal voltage on an unchecked winding).
     """
     if move.voltage_max is None:
-        return np.ones_like(c.nominal_voltage)
+        return np.full_like(c.nominal_voltage, move.supply_fraction)
     k_max = move.voltage_max / ((1.0 + rho) * c.nominal_voltage)
     return np.where(np.isfinite(c.winding_limit), k_max, np.minimum(k_max, 1.0))
 
@@ -167,10 +168,29 @@ def operating_point(
     }
 
 
+def tightened(c: Candidates, move: MoveSpec, margin: float) -> tuple[Candidates, MoveSpec]:
+    """``c`` and ``move`` with every limit given as a value scaled by ``1 - margin``: the supply voltage and drive
+    current of the move (without a ``voltage_max``: the nominal-voltage supply limit, ``supply_fraction``), the
+    speed, gearhead torques, dissipation and winding-rise limits of the catalogue (a candidate within them keeps
+    that headroom on each).  The overdrive rule (``k <= 1`` on an unchecked winding) is not scaled."""
+    if margin <= 0.0:
+        return c, move
+    f = 1.0 - margin
+    c2 = dataclasses.replace(c, max_speed=c.max_speed * f, max_torque=c.max_torque * f,
+                             dissipation_limit=c.dissipation_limit * f, winding_limit=c.winding_limit * f,
+                             max_continuous_torque=c.max_continuous_torque * f)  # fmt: skip
+    frac = move.supply_fraction * (f if move.voltage_max is None else 1.0)
+    m2 = dataclasses.replace(move, voltage_max=None if move.voltage_max is None else move.voltage_max * f,
+                             current_max=None if move.current_max is None else move.current_max * f,
+                             supply_fraction=frac)  # fmt: skip
+    return c2, m2
+
+
 def limits(c: Candidates, rho: FloatArray, move: MoveSpec) -> tuple[FloatArray, FloatArray]:
     """``(voltage_limit, current_limit)`` [V], [A] per candidate: ``voltage_max`` or ``(1 + rho) V_n``."""
     n = c.nominal_voltage.shape
-    voltage_limit = np.full(n, move.voltage_max) if move.voltage_max is not None else (1.0 + rho) * c.nominal_voltage
+    voltage_limit = (np.full(n, move.voltage_max) if move.voltage_max is not None
+                     else move.supply_fraction * (1.0 + rho) * c.nominal_voltage)  # fmt: skip
     current_limit = np.full(n, np.inf if move.current_max is None else move.current_max)
     return voltage_limit, current_limit
 

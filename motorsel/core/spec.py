@@ -267,6 +267,13 @@ class MoveSpec:
         Series resistance mode (see :data:`SERIES_MODES`).
     series_value : float
         ``rho`` for ``"rho"``, ``R_e`` [ohm] for ``"ohm"`` (>= 0); ignored otherwise.
+    series_margin : float
+        ``"auto"``: the headroom ``(limit - value) / limit`` (0 <= m < 1) the resistor is sized for on every limit
+        given as a value (the supply and drive limits of the move, the catalogue's ratings); the ranking's
+        ``[rank] margin`` (:func:`motorsel.rank_screen.engine_spec`).  0: the limits themselves.
+    supply_fraction : float
+        Without ``voltage_max``: the supply limit is this fraction of ``(1 + rho) V_n`` (1: the motor's nominal
+        voltage; below 1 only inside ``"auto"``'s search for a margin, :func:`motorsel.core.limits.tightened`).
     dwell : float or None
         Rest after each move [s] (>= 0) for the thermal check; ``None``: no thermal check.
     ambient : float
@@ -287,6 +294,8 @@ class MoveSpec:
     current_max: float | None = None
     series_resistance: str = "none"
     series_value: float = 0.0
+    series_margin: float = 0.0
+    supply_fraction: float = 1.0
     dwell: float | None = None
     ambient: float = 298.15
     objective: str = "rated"

@@ -53,7 +53,7 @@ from motorsel.explain.datasheet import (
 from motorsel.explain.lookup import _original_row, find_motor, find_pair
 from motorsel.explain.tables import _limits, _phases, direct_drive, general_moves
 from motorsel.move import MoveRequest, override
-from motorsel.rank_screen import evaluated_spec, listed_kinds, screen
+from motorsel.rank_screen import engine_spec, evaluated_spec, listed_kinds, screen
 from motorsel.selection import RankResult, apply_filter, as_request
 
 F = np.ndarray
@@ -289,7 +289,8 @@ def explain(
 
     if request.spec.drive_mode == "servo":  # the servo move is the loaded solver's (the paper's as a plain axis)
         request = dataclasses.replace(request, spec=eng.as_axis(request.spec))
-    spec = request.spec
+    spec = engine_spec(request)  # ("auto" sized for the margin)
+    request = dataclasses.replace(request, spec=spec)
     base = dataclasses.replace(spec, include_flagged=True)
     if coupling.kind == "gear" and coupling.ratio is not None:
         base = dataclasses.replace(base, ratio_min=float(coupling.ratio), ratio_max=float(coupling.ratio))
