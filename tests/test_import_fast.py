@@ -6,20 +6,22 @@ zeros, "not given" texts, control characters)."""
 from __future__ import annotations
 
 import csv
+import json
 import math
 import random
 
 import pytest
 
 from motorsel.catalog import fastrows
-from motorsel.catalog.checks import check_values, plain_checks_json
+from motorsel.catalog.checks import check_values, plain_check_dicts, plain_flagged
 from motorsel.catalog.fastrows import FastRecord
+from motorsel.catalog.layout import stored_checks, stored_extra, stored_sources
 from motorsel.catalog.locate import bundled_files
 from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS
 from motorsel.catalog.parse import open_datasheet
-from motorsel.catalog.provenance import SourcesText
+from motorsel.catalog.provenance import SourcesText, expand_sources
 from motorsel.catalog.records import MemorySeen
-from motorsel.catalog.store_rows import checks_json, new_row, slow_row
+from motorsel.catalog.store_rows import check_dicts, new_row, slow_row
 
 TABLE_FILES = [p for p, _ in bundled_files() if "compatibility" not in p.name]
 CELLS = ["abc", "-1", "1e400", "0", "0.0", "On request", "", " ", "nan", "inf", "1,5", "1e-30", "99999999999", "1" * 70,
@@ -28,25 +30,40 @@ CELLS = ["abc", "-1", "1e400", "0", "0.0", "On request", "", " ", "nan", "inf", 
 
 
 def _read(path, on_error="skip"):
-    """(stored tuple or error per row in file order, rejected rows, number of rows read column by column)."""
+    """(stored tuple or error per row in file order, rejected rows, number of rows read column by column).
+
+    Each row is stored in layout 3 (motorsel.catalog.layout) and read back: its sources, extra and checks must
+    be what the same record stored in layout 2 (motorsel.catalog.provenance, as before revision 0004) reads to."""
     sheet = open_datasheet(path, on_error=on_error)
-    columns = MOTOR_VALUE_COLUMNS if sheet.table == "motor" else GEARHEAD_VALUE_COLUMNS
-    sources = SourcesText(path.name)
+    is_motor = sheet.table == "motor"
+    columns = MOTOR_VALUE_COLUMNS if is_motor else GEARHEAD_VALUE_COLUMNS
+    sources = sheet.sources_text  # layout 3
     seen = MemorySeen()
-    rows, fast = [], 0
+    rows, fast, stored = [], 0, []
     try:
         for chunk in sheet.chunks(50):
             for rec in sheet.drop_duplicates(chunk, seen):
-                row = new_row(rec, columns, sources, 7, sheet.table == "motor")
+                row = new_row(rec, columns, sources, 7, is_motor)
+                full = rec.full() if type(rec) is FastRecord else rec  # the record the per-row way reads
                 if type(rec) is FastRecord:
                     fast += 1
-                    full = rec.full()  # the record the per-row way reads from the same cells
-                    assert row == slow_row(full, columns, sources, 7, sheet.table == "motor")
+                    assert row == slow_row(full, columns, sources, 7, is_motor)
                     assert (rec.vendor, rec.part_number, rec.key, rec.flagged) == (
                         full.vendor, full.part_number, full.key, full.flagged)  # fmt: skip
                 rows.append((rec.line, row))
+                stored.append((row, slow_row(full, columns, SourcesText(path.name), 7, is_motor)))
     except Exception as exc:  # the same error either way is what is compared
         rows.append(("error", type(exc).__name__, str(exc)))
+    layout, n = sources.layout(), len(columns)
+    for new, old in stored:  # read back (the layout is complete only now: a later row may add to it)
+        assert stored_sources(json.loads(new[n + 4]), layout, path.name) == expand_sources(json.loads(old[n + 4]))
+        assert stored_extra(json.loads(new[n + 5]), layout) == json.loads(old[n + 5])
+        assert list(stored_extra(json.loads(new[n + 5]), layout)) == list(json.loads(old[n + 5]))  # the order too
+        if is_motor:
+            values = dict(zip(columns, new[:n], strict=True))
+            assert stored_checks(json.loads(new[n + 6]), values, layout) == json.loads(old[n + 6])
+            assert new[n + 7] is old[n + 7]
+        assert new[: n + 4] == old[: n + 4]  # values, batch, line, key, derived
     return rows, [(r.line, r.column, r.value, r.reason) for r in sheet.rejected], fast
 
 
@@ -98,23 +115,34 @@ def test_damaged_files_read_column_by_column_as_row_by_row(path, seed, tmp_path,
     _same_both_ways(damaged, monkeypatch, on_error="abort")
 
 
-def test_plain_checks_json_is_the_checks_as_stored():
+def test_plain_checks_are_the_checks_as_stored():
+    """The checks a layout-3 row stores as ``{"v": 3}`` are computed again from its values when read
+    (plain_check_dicts), and the import only asks whether one fails (plain_flagged): both must be what
+    check_values gives, and None exactly when some check is not made with finite numbers."""
     rng = random.Random(5)
-    special = [0.0, -1.0, 1e-300, 1e300, math.inf, 5e-324]
-    n_plain = 0
-    for _ in range(3000):
+    special = [0.0, -1.0, 1e-300, 1e300, math.inf, 5e-324, 1e-160, 1e160]
+    n_plain = n_flagged = 0
+    for _ in range(5000):
         args = [rng.choice(special) if rng.random() < 0.05 else 10 ** rng.uniform(-6, 4) for _ in range(7)]
         if rng.random() < 0.05:
             args[rng.randrange(7)] = None
+        if rng.random() < 0.5 and None not in args and args[2] * args[1]:  # a consistent motor, or one near a bound
+            factor = [1.0, 1.0, 1.2, 1 / 1.2, 1.2000001, 1 / 1.2000001, 1.1]
+            args[3] = args[0] * args[1] / args[2] * rng.choice(factor)  # T_m
+            args[4] = args[6] * args[1] * rng.choice(factor)  # V = k_t N
+            args[5] = args[4] * args[4] / (args[2] * args[1]) * rng.choice(factor)  # R = V^2 / (Q N)
         inertia, speed, torque, t_m, voltage, resistance, k_t = args
         checks = check_values(inertia, speed, False, torque, False, t_m, voltage, resistance, k_t)
-        plain = plain_checks_json(inertia, speed, torque, t_m, voltage, resistance, k_t)
+        plain = plain_check_dicts(*args)
+        flagged = plain_flagged(*args)
         if plain is not None:
             n_plain += 1
-            assert plain == (checks_json(checks), any(c.passed is False for c in checks))
-        else:  # written field by field instead: some check was not made with finite numbers
-            assert any(c.passed is None for c in checks)
-    assert n_plain > 2000
+            n_flagged += flagged
+            assert plain == check_dicts(checks) and json.dumps(plain) == json.dumps(check_dicts(checks))
+            assert flagged is any(c.passed is False for c in checks)
+        else:  # stored in full instead: some check was not made with finite numbers
+            assert flagged is None and any(c.passed is None for c in checks)
+    assert n_plain > 3000 and 100 < n_flagged < n_plain - 100
 
 
 def test_a_profile_giving_a_field_twice_is_read_row_by_row(tmp_path):

@@ -10,8 +10,8 @@ import difflib
 from typing import TYPE_CHECKING, Any, Literal
 
 from motorsel.catalog.fields import GEARHEAD_FIELDS, MOTOR_FIELDS
+from motorsel.catalog.layout import Layouts, stored_checks, stored_extra, stored_sources
 from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS
-from motorsel.catalog.provenance import expand_sources
 from motorsel.errors import CatalogError
 
 if TYPE_CHECKING:
@@ -100,7 +100,13 @@ def show_row(engine: Engine, vendor: str, part_number: str) -> dict[str, Any]:
         for name, model, fields in (("motor", Motor, MOTOR_FIELDS), ("gearhead", Gearhead, GEARHEAD_FIELDS)):
             row = (
                 conn.execute(
-                    select(model.__table__, ImportBatch.file_name, ImportBatch.sha256, ImportBatch.imported_at)
+                    select(
+                        model.__table__,
+                        ImportBatch.file_name,
+                        ImportBatch.sha256,
+                        ImportBatch.imported_at,
+                        ImportBatch.layout,
+                    )
                     .join(ImportBatch, ImportBatch.id == model.batch_id)
                     .where(func.lower(model.vendor) == vendor.lower(), model.part_number == part_number)
                 )
@@ -109,7 +115,7 @@ def show_row(engine: Engine, vendor: str, part_number: str) -> dict[str, Any]:
             )
             if row is None:
                 continue
-            sources = expand_sources(row["sources"])
+            sources = stored_sources(row["sources"], row["layout"], row["file_name"])
             out_fields = []
             for f in fields:
                 src = sources.get(f.name) or {}
@@ -143,11 +149,11 @@ def show_row(engine: Engine, vendor: str, part_number: str) -> dict[str, Any]:
                     "imported_at": row["imported_at"].isoformat() if row["imported_at"] else None,
                     "line": row["line"],
                 },
-                "extra": row["extra"] or {},
+                "extra": stored_extra(row["extra"], row["layout"]),
             }
             if name == "motor":
                 result["flagged"] = bool(row["flagged"])
-                result["checks"] = list(row["checks"] or [])
+                result["checks"] = stored_checks(row["checks"], row, row["layout"])
             return result
         # not found: suggest
         parts = [
@@ -201,12 +207,18 @@ def flagged_report(engine: Engine) -> list[dict[str, Any]]:
     """Every flagged motor with each check it failed: datasheet value, expected value, ratio, deviation."""
     from sqlalchemy import select
 
+    from motorsel.catalog.checks import PLAIN_CHECK_INPUTS
     from motorsel.catalog.models import Motor
 
     out: list[dict[str, Any]] = []
     with engine.connect() as conn:
-        sel = select(Motor.vendor, Motor.part_number, Motor.name, Motor.checks).where(Motor.flagged)
-        for vendor, part, name, checks in conn.execute(sel.order_by(Motor.vendor, Motor.part_number)):
+        layouts = Layouts(conn)
+        inputs = [Motor.__table__.c[n] for n in PLAIN_CHECK_INPUTS]
+        sel = select(Motor.vendor, Motor.part_number, Motor.name, Motor.checks, Motor.batch_id, *inputs)
+        for row in conn.execute(sel.where(Motor.flagged).order_by(Motor.vendor, Motor.part_number)).mappings().all():
+            vendor, part, name, checks = row["vendor"], row["part_number"], row["name"], row["checks"]
+            if isinstance(checks, dict):  # layout 3: computed again from the values
+                checks = stored_checks(checks, row, layouts(row["batch_id"])[0])
             failed = []
             for c in checks or []:
                 if c.get("passed") is False:

@@ -18,6 +18,7 @@ far from that.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from motorsel.catalog.records import CheckResult, FieldValue
 
@@ -114,29 +115,18 @@ def check_values(
     return out
 
 
-_TOLERANCE_TEXT = {name: f"{tol * 100:.0f}" for name, tol in TOLERANCES.items()}
 _WHAT = {"time_constant": "datasheet T_m / (I_m*N_m_inf/Q_mo)", "power": "Q_mo*N_m_inf / (V^2/R)",
          "back_emf": "k_t*N_m_inf / V"}  # fmt: skip
 
 
-def _plain_json(name: str, value: float, expected: float) -> tuple[str, bool] | None:
-    """One check's stored JSON and whether it passed, when :func:`_result` makes it with every number finite."""
-    if not (expected > 0 and value > 0):
-        return None
-    ratio = value / expected
-    if not (math.isfinite(value) and math.isfinite(expected) and math.isfinite(ratio) and ratio > 0):
-        return None
-    tol = TOLERANCES[name]
-    passed = 1.0 / (1.0 + tol) <= ratio <= 1.0 + tol
-    pct = (ratio - 1.0) * 100.0
-    return (
-        f'{{"name":"{name}","value":{value!r},"expected":{expected!r},"ratio":{ratio!r},"passed":'
-        f'{"true" if passed else "false"},"message":"{"ok" if passed else "FAILED"}: {_WHAT[name]} ratio '
-        f'{ratio:.4g} ({pct:+.1f} %, tolerance {_TOLERANCE_TEXT[name]} %)"}}'
-    ), passed
+#: the names of the stored values :func:`plain_check_dicts` and :func:`plain_flagged` take, in order
+PLAIN_CHECK_INPUTS = ("rotor_inertia", "no_load_speed", "stall_torque", "mechanical_time_constant", "nominal_voltage",
+                      "terminal_resistance", "torque_constant")  # fmt: skip
+#: what the checks of a row depend on besides its values (kept with a batch whose rows' checks are computed again)
+CHECK_CONSTANTS: dict[str, dict[str, float | str]] = {"tolerances": dict(TOLERANCES), "what": dict(_WHAT)}
 
 
-def plain_checks_json(
+def _plain_triples(
     inertia: float | None,
     speed: float | None,
     torque: float | None,
@@ -144,17 +134,73 @@ def plain_checks_json(
     voltage: float | None,
     resistance: float | None,
     k_t: float | None,
-) -> tuple[str, bool] | None:
-    """The stored JSON of :func:`check_values` (nothing derived) and whether a check failed, written directly when
-    all three checks are made with finite numbers (the common case), else None (``tests/test_import_fast.py``
-    compares it with ``checks_json(check_values(...))`` of :mod:`motorsel.catalog.store_rows`)."""
+) -> tuple[tuple[str, float, float, float], ...] | None:
+    """(name, value, expected, ratio) of each check, as :func:`check_values` (nothing derived) computes them, when
+    all three are made with finite numbers, else None."""
     if None in (inertia, speed, torque, t_m, voltage, resistance, k_t) or not torque or not resistance:
         return None
     assert inertia is not None and speed is not None and torque is not None and t_m is not None
     assert voltage is not None and resistance is not None and k_t is not None
-    one = _plain_json("time_constant", t_m, inertia * speed / torque)
-    two = _plain_json("power", torque * speed, voltage * voltage / resistance)
-    three = _plain_json("back_emf", k_t * speed, voltage)
-    if one is None or two is None or three is None:
+    out = []
+    for name, value, expected in (("time_constant", t_m, inertia * speed / torque),
+                                  ("power", torque * speed, voltage * voltage / resistance),
+                                  ("back_emf", k_t * speed, voltage)):  # fmt: skip
+        if not (expected > 0 and value > 0):
+            return None
+        ratio = value / expected
+        if not (math.isfinite(value) and math.isfinite(expected) and math.isfinite(ratio) and ratio > 0):
+            return None
+        out.append((name, value, expected, ratio))
+    return tuple(out)
+
+
+_BOUNDS = tuple((1.0 / (1.0 + TOLERANCES[name]), 1.0 + TOLERANCES[name]) for name in CHECK_NAMES)
+
+
+def plain_flagged(
+    inertia: float | None,
+    speed: float | None,
+    torque: float | None,
+    t_m: float | None,
+    voltage: float | None,
+    resistance: float | None,
+    k_t: float | None,
+) -> bool | None:
+    """Whether :func:`check_values` (nothing derived) of these values (:data:`PLAIN_CHECK_INPUTS`) fails a check,
+    when all three checks are made with finite numbers; else None (:func:`plain_check_dicts`, written out: the
+    import runs it on every motor row)."""
+    if None in (inertia, speed, torque, t_m, voltage, resistance, k_t) or not torque or not resistance:
         return None
-    return f"[{one[0]},{two[0]},{three[0]}]", not (one[1] and two[1] and three[1])
+    assert inertia is not None and speed is not None and torque is not None and t_m is not None
+    assert voltage is not None and resistance is not None and k_t is not None
+    e1, v2, e2, v3 = inertia * speed / torque, torque * speed, voltage * voltage / resistance, k_t * speed
+    if not (e1 > 0 and t_m > 0 and e2 > 0 and v2 > 0 and voltage > 0 and v3 > 0):
+        return None
+    r1, r2, r3 = t_m / e1, v2 / e2, v3 / voltage
+    total = t_m + e1 + r1 + v2 + e2 + r2 + v3 + voltage + r3  # all > 0: finite exactly when every one is
+    if not (r1 > 0 and r2 > 0 and r3 > 0 and total - total == 0.0):
+        return None
+    (lo1, hi1), (lo2, hi2), (lo3, hi3) = _BOUNDS
+    return not (lo1 <= r1 <= hi1 and lo2 <= r2 <= hi2 and lo3 <= r3 <= hi3)
+
+
+def plain_check_dicts(
+    *values: float | None, constants: dict[str, dict[str, Any]] | None = None
+) -> list[dict[str, Any]] | None:
+    """The stored dicts of :func:`check_values` (nothing derived) of ``values`` (:data:`PLAIN_CHECK_INPUTS`) when all
+    three checks are made with finite numbers, else None; ``constants``: the tolerances and texts (as
+    :data:`CHECK_CONSTANTS`) the checks were made with."""
+    triples = _plain_triples(*values)
+    if triples is None:
+        return None
+    constants = constants or CHECK_CONSTANTS
+    out = []
+    for name, value, expected, ratio in triples:
+        tol = constants["tolerances"][name]
+        passed = 1.0 / (1.0 + tol) <= ratio <= 1.0 + tol
+        pct = (ratio - 1.0) * 100.0
+        message = (f"{'ok' if passed else 'FAILED'}: {constants['what'][name]} ratio {ratio:.4g} ({pct:+.1f} %, "
+                   f"tolerance {tol * 100:.0f} %)")  # fmt: skip
+        out.append({"name": name, "value": value, "expected": expected, "ratio": ratio, "passed": passed,
+                    "message": message})  # fmt: skip
+    return out

@@ -10,8 +10,9 @@ gearhead ratio).  A profile this module does not follow exactly (a field given t
 not converted a column at a time) reads every row the per-row way (:meth:`FastPlan.of` is None).
 
 A :class:`FastRecord` holds the row's values in the table's field order, its ``sources`` entries as JSON text
-(the fragments of :class:`motorsel.catalog.provenance.SourcesText`), its derived names, unmapped cells and, for a
-motor, its checks (:func:`motorsel.catalog.checks.check_values`, the function the per-row way runs).  Anything
+(layout 3, the fragments of :class:`motorsel.catalog.layout.FileText`), its derived names, unmapped cells and, for
+a motor, its checks (:func:`motorsel.catalog.checks.check_values`, the function the per-row way runs; in the
+common case only whether one fails, the stored checks being computed again from the values when read).  Anything
 else a :class:`~motorsel.catalog.records.Record` has (``fields``, ``extra``) is read from its cells the per-row
 way when asked for (a stored row to merge with, a caller of ``parse_file``): the same record by construction.
 ``tests/test_import_fast.py`` compares the two ways on every row of the bundled files and damaged copies.
@@ -23,12 +24,13 @@ import math
 from typing import TYPE_CHECKING, Any
 
 from motorsel.catalog.cells import CURRENCY, MAX_NUMBER_CHARS, MONEY, NUMBER, RowError, number_text, text_value
-from motorsel.catalog.checks import check_values, plain_checks_json
+from motorsel.catalog.checks import check_values, plain_flagged
 from motorsel.catalog.derive import RATIO_DISAGREEMENT
 from motorsel.catalog.fields import GEARHEAD_FIELD_NAMES, KEY_LENGTH, MOTOR_FIELD_NAMES, RANGES, TEXT_LENGTH
+from motorsel.catalog.layout import PLAIN_CHECKS, FileText
 from motorsel.catalog.profiles import AUX_FIELDS, normalise_vendor
-from motorsel.catalog.provenance import SourcesText, encode_raw
 from motorsel.catalog.provenance import dumps as _dumps
+from motorsel.catalog.provenance import encode_raw
 from motorsel.catalog.rows import derive_and_check, read_row
 from motorsel.catalog.textfile import identifier_problem
 
@@ -50,7 +52,7 @@ class FastRecord:
     :class:`~motorsel.catalog.records.Record` to every reader, its fields read from its cells when asked for."""
 
     __slots__ = ("_checks", "_cols", "_full", "_row", "checks_json", "derived", "entries", "extra_json", "flagged",
-                 "key", "line", "names", "part_number", "table", "values", "vendor")  # fmt: skip
+                 "key", "line", "names", "part_number", "table", "text", "values", "vendor")  # fmt: skip
 
     def __init__(self, cols: Columns, row: list[str], line: int, names: tuple[str, ...]) -> None:
         self._cols, self._row, self.line, self.names = cols, row, line, names
@@ -93,9 +95,9 @@ class FastPlan:
         prof = cols.prof
         self.names = MOTOR_FIELD_NAMES if prof.table == "motor" else GEARHEAD_FIELD_NAMES
         self.slot = {name: k for k, name in enumerate(self.names)}
-        self.sources = SourcesText(file_name)
+        self.extra = [i for _, i in [*cols.extra, *cols.aux_columns]]
+        self.sources = FileText(self.names, [col for col, _ in [*cols.extra, *cols.aux_columns]])
         self.vendor_memo: dict[str, str | None] = {}
-        self.extra = [(encode_raw(col) + ":", i) for col, i in [*cols.extra, *cols.aux_columns]]
         self.derived_json: dict[tuple[str, ...], str] = {}
         self.vendor_index = cols.index_of(prof.vendor_column) if prof.vendor_column else -1
 
@@ -124,12 +126,16 @@ class FastPlan:
         return self.sources.cache.get(key) or self.sources.fragments(*key)
 
 
-def _entries(frag: tuple[str, str, str], raws: Any, values: list[Any]) -> list[str | None]:
-    """The ``sources`` entry of each cell of a column (None where the value is not given)."""
+def _entries(frag: tuple[str, str, str], raws: Any, values: list[Any]) -> list[str]:
+    """The ``sources`` entry of each cell of a column (``null`` where the value is not given)."""
     before, after, empty = frag
     enc = encode_raw
+    if not before:  # the field's default entry: the raw text alone (an empty one too: enc("") is '""')
+        if None not in values:
+            return list(map(enc, raws))
+        return ["null" if v is None else enc(raw) for raw, v in zip(raws, values, strict=True)]
     return [
-        None if v is None else (before + enc(raw) + after if raw else empty)
+        "null" if v is None else (before + enc(raw) + after if raw else empty)
         for raw, v in zip(raws, values, strict=True)
     ]
 
@@ -156,7 +162,7 @@ def fast_records(
     names = plan.names
     nothing: list[Any] = [None] * n
     values: list[list[Any]] = [nothing] * len(names)
-    entries: list[list[str | None] | None] = [None] * len(names)  # per field: each row's sources entry
+    entries: list[list[str] | None] = [None] * len(names)  # per field: each row's sources entry
     aux: dict[str, list[Any]] = {}
 
     def give(name: str, vals: list[Any], raws: Any, unit: str, column: str, note: str = "") -> None:
@@ -219,17 +225,18 @@ def fast_records(
         _doubtful_ratios(values[plan.slot["ratio"]], aux.get("nominal_ratio"), bad)
     out: list[FastRecord | None] = [None] * n
     no_derived = _dumps([])
-    given = [e for e in entries if e is not None]
+    nulls = ["null"] * n
+    given = [nulls if e is None else e for e in entries]
     for r, (row_values, row_entries) in enumerate(
         zip(zip(*values, strict=True), zip(*given, strict=True), strict=True)
     ):
         if bad[r]:
             continue
         rec = FastRecord(cols, cells[r], lines[r], names)
-        rec.values = row_values
+        rec.values, rec.text = row_values, plan.sources
         rec.vendor, rec.part_number = row_values[0], row_values[1]
         rec.key = keys[r]
-        rec.entries = ",".join(filter(None, row_entries))
+        rec.entries = ",".join(row_entries)
         rec.extra_json = extra[r]
         if derived is not None:
             rec.derived, rec._checks, rec.checks_json, rec.flagged = derived[r]
@@ -360,24 +367,24 @@ def _unconverted(not_given: frozenset[str], zero_ng: bool, vals: list[Any], raws
 
 
 def _extra(plan: FastPlan, table: list[tuple[str, ...]], n: int) -> list[str]:
-    """Each row's unmapped cells (and the auxiliary columns' text) as JSON, as ``SourcesText.extra`` writes them."""
+    """Each row's unmapped cells (and the auxiliary columns' text) as JSON, as ``FileText.extra`` writes them."""
     enc = encode_raw
     parts = []
-    for key, i in plan.extra:
+    for i in plan.extra:
         cells = table[i]
         if all(map(str.strip, cells)):  # no blank cell (the common case)
-            parts.append([key + e for e in map(enc, cells)])
+            parts.append(list(map(enc, cells)))
         else:
-            parts.append([key + enc(c) if c.strip() else None for c in cells])
+            parts.append([enc(c) if c.strip() else "null" for c in cells])
     if not parts:
-        return ["{}"] * n
-    return ["{" + ",".join(filter(None, row)) + "}" for row in zip(*parts, strict=True)]
+        return ["[]"] * n
+    return ["[" + ",".join(row) + "]" for row in zip(*parts, strict=True)]
 
 
 def _derive_motors(
     plan: FastPlan,
     values: list[list[Any]],
-    entries: list[list[str | None] | None],
+    entries: list[list[str] | None],
     aux: dict[str, list[Any]],
     bad: bytearray,
     n: int,
@@ -405,10 +412,10 @@ def _derive_motors(
             ("no_load_speed", _NOTE_SPEED),
         )
     }
-    derived_entries: dict[str, list[str | None]] = {}
+    derived_entries: dict[str, list[str]] = {}
     for name in frag:
         given = entries[slot[name]]
-        derived_entries[name] = entries[slot[name]] = [None] * n if given is None else given
+        derived_entries[name] = entries[slot[name]] = ["null"] * n if given is None else given
     out: list[Any] = [None] * n
     cache = plan.derived_json
     for r in range(n):
@@ -441,9 +448,9 @@ def _derive_motors(
         text = cache.get(key)
         if text is None:
             text = cache[key] = _dumps(sorted(done))
-        plain = None if done else plain_checks_json(inertia[r], speed[r], torque[r], t_m[r], v, res, kt)
-        if plain is not None:
-            out[r] = (text, None, plain[0], plain[1])
+        flagged = None if done else plain_flagged(inertia[r], speed[r], torque[r], t_m[r], v, res, kt)
+        if flagged is not None:  # the checks are computed again from the stored values when read
+            out[r] = (text, None, PLAIN_CHECKS, flagged)
         else:
             checks = check_values(inertia[r], speed[r], speed_derived, torque[r], torque_derived, t_m[r], v, res, kt)
             out[r] = (text, checks, None, any(c.passed is False for c in checks))

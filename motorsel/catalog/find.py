@@ -205,21 +205,26 @@ def search(
     """
     from sqlalchemy import func, select
 
+    from motorsel.catalog.layout import Layouts, stored_extra
     from motorsel.catalog.models import Gearhead, Motor
 
     if not normalize(text):
         raise InputError(f"search text {shown(text)}: holds no letter or digit; give a name, series or part number")
     hits: list[dict[str, Any]] = []
     with engine.connect() as conn:
+        layouts = Layouts(conn)
         for name, model in (("motor", Motor), ("gearhead", Gearhead)):
             if table not in ("all", name):
                 continue
-            cols = [model.vendor, model.part_number, model.kind, model.name, model.extra]
+            cols = [model.vendor, model.part_number, model.kind, model.name, model.extra, model.batch_id]
             sel = select(*cols, *(model.__table__.c[c] for c in SEARCH_VALUES[name]))
             if vendor:
                 sel = sel.where(func.lower(model.vendor) == vendor.lower())
-            for row in conn.execute(sel).mappings():
-                series = (row["extra"] or {}).get("series") or ""
+            for row in conn.execute(sel).mappings().all():
+                extra = row["extra"]
+                if isinstance(extra, list):  # layout 3 (motorsel.catalog.layout)
+                    extra = stored_extra(extra, layouts(row["batch_id"])[0])
+                series = (extra or {}).get("series") or ""
                 texts = {"part number": row["part_number"], "name": row["name"] or "", "series": str(series)}
                 matched = [
                     field

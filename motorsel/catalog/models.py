@@ -3,7 +3,8 @@
 Every physical value is stored in SI (the units of :mod:`motorsel.catalog.fields`), one column per
 canonical field with the canonical name.  Provenance is kept per row: the batch that last wrote it, the
 line in that file, the file's row key (compatibility lists refer to it), the names of the fields that were
-derived rather than printed, and per field the original cell text, unit and column (``sources`` JSON).
+derived rather than printed, and per field the original cell text, unit and column (``sources`` JSON; a row in
+layout 3 of :mod:`motorsel.catalog.layout` keeps the text shared by a file's rows in its batch's ``layout``).
 
 The schema itself is created by the Alembic migrations in ``migrations/``; these models must match it
 (``tests/test_migrations.py`` compares them).
@@ -56,6 +57,8 @@ class ImportBatch(Base):
     # motorsel.catalog.store.IMPORT_FORMAT_VERSION of the importer that wrote the batch (revision 0002);
     # NULL for batches written before 0002 (importer version 1)
     import_format_version: Mapped[int | None] = mapped_column(Integer)
+    # the text every layout-3 row of the batch shares (motorsel.catalog.layout; revision 0004); NULL: no such row
+    layout: Mapped[dict[str, Any] | None] = mapped_column(JSON)
 
 
 class Motor(Base):

@@ -30,6 +30,8 @@ from motorsel.catalog.cells import RowError, row_message
 from motorsel.catalog.columnar import fast_columns, row_values
 from motorsel.catalog.detect import MOTORSEL_PROFILE_NAME, detect, motorsel_profile
 from motorsel.catalog.fastrows import FastPlan, fast_records
+from motorsel.catalog.fields import GEARHEAD_FIELD_NAMES, MOTOR_FIELD_NAMES
+from motorsel.catalog.layout import FileText
 from motorsel.catalog.locate import bundled_files, locate_catalogs_dir
 from motorsel.catalog.profiles import AUX_FIELDS, get_profile
 from motorsel.catalog.records import CompatRecord, MemorySeen, ParsedFile, Record, Rejected, SeenIndex
@@ -102,11 +104,21 @@ class Datasheet:
         self.table: Literal["motor", "gearhead", "compatibility"] = prof.table
         self._cols: Columns | None = None
         self._fast: FastPlan | None = None
+        self.sources_text: FileText | None = None
         if prof.table != "compatibility":
             if header_line != 1:
                 raise CatalogError(f"{name}: the header must be on line 1, found it on line {header_line}")
             self._cols = Columns(prof, header, name)
             self._fast = FastPlan.of(self._cols, name)
+            #: the layout-3 text of the new rows (the column path's own when it is taken)
+            self.sources_text = (
+                self._fast.sources
+                if self._fast is not None
+                else FileText(
+                    MOTOR_FIELD_NAMES if prof.table == "motor" else GEARHEAD_FIELD_NAMES,
+                    [col for col, _ in [*self._cols.extra, *self._cols.aux_columns]],
+                )
+            )
         # a row key made of the part number's one column (and constant text) repeats exactly when the part number
         # does, which is checked first: no need to look the key up (half the duplicate index's work)
         pn_cols = re.findall(r"\{([^{}]+)\}", prof.part_number or "")
@@ -141,9 +153,10 @@ class Datasheet:
         pattern = re.compile(prof.key_pattern) if prof.key_pattern else None
         fields_of = {**prof.field_table(), **AUX_FIELDS}
         buf: list = []
-        with open_regular(self.path, str(self.path), "a CSV file") as fh, _closing(
-            csv_rows(fh, self.encoding, self.path.name)
-        ) as rows:
+        with (
+            open_regular(self.path, str(self.path), "a CSV file") as fh,
+            _closing(csv_rows(fh, self.encoding, self.path.name)) as rows,
+        ):
             if cols is not None:
                 next(rows)  # the header
             while True:
@@ -260,9 +273,7 @@ def open_datasheet(path: str | Path, profile: str | Path | None = None, *, on_er
     return Datasheet(path, profile, on_error=on_error)
 
 
-def parse_file(
-    path: str | Path, profile: str | Path | None = None, *, on_error: OnError = "abort"
-) -> ParsedFile:
+def parse_file(path: str | Path, profile: str | Path | None = None, *, on_error: OnError = "abort") -> ParsedFile:
     """Parse one datasheet file into validated SI records, all held in memory.
 
     Parameters

@@ -36,8 +36,9 @@ from contextlib import contextmanager
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any, Literal
 
+from motorsel.catalog.layout import FileText, Layouts, stored_checks, stored_extra, stored_sources
 from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS
-from motorsel.catalog.provenance import SourcesText, compact_sources, expand_sources
+from motorsel.catalog.provenance import SourcesText, compact_sources
 from motorsel.catalog.records import StoreResult
 from motorsel.catalog.seen import SeenTable, WrittenOrSeen, batched
 from motorsel.catalog.store_rows import check_dicts, insert_sql, new_row
@@ -190,13 +191,14 @@ def _store_in_transaction(conn: Connection, parsed: RowSource, on_error: Literal
         conn.exec_driver_sql(f"PRAGMA temp.cache_size = -{_SQLITE_CACHE_KIB}")
     batch_id = _insert_batch(conn, parsed)
     result.batch_id = batch_id
+    layout: dict[str, Any] | None = None
     index = SeenTable(conn)
     if parsed.table == "compatibility":
         from motorsel.catalog.store_compat import store_compat
 
         store_compat(conn, parsed, batch_id, result, on_error, index, CHUNK_ROWS)
     else:
-        _store_rows(conn, parsed, batch_id, result, index)
+        layout = _store_rows(conn, parsed, batch_id, result, index)
     index.drop()
     result.n_rows, result.rejected = parsed.n_rows, len(parsed.rejected)
     result.skipped = len(getattr(parsed, "skipped", ()))
@@ -215,6 +217,7 @@ def _store_in_transaction(conn: Connection, parsed: RowSource, on_error: Literal
             n_unchanged=result.unchanged,
             n_pairs=result.pairs,
             summary={"unresolved": result.unresolved[:1000], "flagged": result.flagged, "skipped": result.skipped},
+            layout=layout,
         )
     )
     return result
@@ -329,7 +332,10 @@ def _merged_extra(old: dict[str, Any] | None, sources: dict[str, Any], rec: Reco
     return {**(old["extra"] or {}), **rec.extra}
 
 
-def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: StoreResult, index: SeenTable) -> None:
+def _store_rows(
+    conn: Connection, parsed: RowSource, batch_id: int, result: StoreResult, index: SeenTable
+) -> dict[str, Any] | None:
+    """Store the rows of a motor or gearhead file; returns the batch's layout (None: no row in layout 3)."""
     from sqlalchemy import bindparam, select
 
     from motorsel.catalog.models import Gearhead, Motor
@@ -349,7 +355,11 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
     if is_motor:
         insert_names += ["checks", "flagged"]
     insert = insert_sql(conn, table, insert_names)
-    sources = SourcesText(file_name)
+    # layout 3 (motorsel.catalog.layout) for a streamed file's new rows, else layout 2
+    sources: SourcesText | FileText = getattr(parsed, "sources_text", None) or SourcesText(file_name)
+    if type(sources) is FileText and sources.names != columns:
+        sources = SourcesText(file_name)
+    layouts = Layouts(conn)
 
     seen = WrittenOrSeen(index)
     for chunk in parsed.chunks(CHUNK_ROWS):
@@ -363,7 +373,7 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
             for part in batched(parts, 500):
                 sel = select(*selected).where(table.c.vendor == vendor, table.c.part_number.in_(part))
                 for row in conn.execute(sel).mappings():
-                    existing[(row["vendor"], row["part_number"])] = dict(row)
+                    existing[(row["vendor"], row["part_number"])] = _readable(dict(row), layouts, is_motor)
         seen.written({ident: old["line"] for ident, old in existing.items() if old["batch_id"] == batch_id})
         records: list[Record] = parsed.drop_duplicates(chunk, seen)
         inserts: list[tuple] = []
@@ -389,6 +399,17 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
             conn.execute(update, updates)
         result.inserted += len(inserts)
         result.updated += len(updates)
+    return sources.layout() if type(sources) is FileText else None
+
+
+def _readable(row: dict[str, Any], layouts: Layouts, is_motor: bool) -> dict[str, Any]:
+    """A stored row with its ``sources`` complete (layout 1), ``extra`` a dict and ``checks`` a list, any layout."""
+    layout, file = layouts(row["batch_id"])
+    row["sources"] = stored_sources(row["sources"], layout, file)
+    row["extra"] = stored_extra(row["extra"], layout)
+    if is_motor:
+        row["checks"] = stored_checks(row["checks"], row, layout)
+    return row
 
 
 def _row_to_store(
@@ -402,7 +423,7 @@ def _row_to_store(
 ) -> dict[str, Any] | None:
     """The row to insert (no ``_id``), to update (``_id`` = the stored row), or None when the stored row is the same."""
     new_values, new_sources = _record_row(rec, columns, file_name)
-    old_sources = expand_sources(old["sources"]) if old is not None else {}
+    old_sources = old["sources"] if old is not None else {}
     if old is None:
         values, sources = new_values, new_sources
         checks, flagged = (check_dicts(rec.checks), rec.flagged) if is_motor else ([], False)

@@ -10,7 +10,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from motorsel.catalog.checks import PLAIN_CHECK_INPUTS, plain_check_dicts
 from motorsel.catalog.fastrows import FastRecord
+from motorsel.catalog.layout import PLAIN_CHECKS, FileText
 from motorsel.catalog.provenance import SourcesText, encode_raw
 from motorsel.catalog.provenance import dumps as _dumps
 
@@ -52,11 +54,15 @@ def insert_sql(conn: Connection, table: Any, names: list[str]) -> str:
             f"VALUES ({', '.join([mark] * len(names))})")  # fmt: skip
 
 
-def new_row(rec: Record, columns: tuple[str, ...], sources: SourcesText, batch_id: int, is_motor: bool) -> tuple:
+def new_row(
+    rec: Record, columns: tuple[str, ...], sources: SourcesText | FileText, batch_id: int, is_motor: bool
+) -> tuple:
     """The row to insert for a record with no stored row: its values in ``columns`` order, then ``batch_id``,
-    line, row key, derived, sources (layout 2 of :mod:`motorsel.catalog.provenance`), extra and, for a motor,
-    checks and flagged."""
-    if type(rec) is FastRecord and rec.names == columns:
+    line, row key, derived, sources, extra and, for a motor, checks and flagged: in layout 3 of
+    :mod:`motorsel.catalog.layout` with a :class:`~motorsel.catalog.layout.FileText` (a
+    :class:`~motorsel.catalog.fastrows.FastRecord` is made for one), else in layout 2 of
+    :mod:`motorsel.catalog.provenance`."""
+    if type(rec) is FastRecord and rec.names == columns and sources is rec.text:
         tail = (batch_id, rec.line, rec.key, rec.derived, sources.joined(rec.line, rec.entries), rec.extra_json)
         if is_motor:
             return (*rec.values, *tail, rec.checks_json or checks_json(rec.checks), rec.flagged)
@@ -64,8 +70,11 @@ def new_row(rec: Record, columns: tuple[str, ...], sources: SourcesText, batch_i
     return slow_row(rec, columns, sources, batch_id, is_motor)
 
 
-def slow_row(rec: Record, columns: tuple[str, ...], sources: SourcesText, batch_id: int, is_motor: bool) -> tuple:
+def slow_row(
+    rec: Record, columns: tuple[str, ...], sources: SourcesText | FileText, batch_id: int, is_motor: bool
+) -> tuple:
     """:func:`new_row` field by field, from the record's :class:`~motorsel.catalog.records.FieldValue` objects."""
+    positional = type(sources) is FileText
     fields = rec.fields
     values: list[Any] = []
     entries: list[str] = []
@@ -75,12 +84,17 @@ def slow_row(rec: Record, columns: tuple[str, ...], sources: SourcesText, batch_
     for name, fv in zip(columns, map(fields.get, columns), strict=True):
         if fv is None:
             value(None)
+            if positional:
+                entry("null")
             continue
         v = fv.value
         if v != v:  # NaN never stored: "not given"
             v = None
         value(v)
-        if v is not None:
+        if v is None:
+            if positional:
+                entry("null")
+        else:
             key = (name, fv.unit, fv.column, fv.derived, fv.note)
             before, after, empty = cached(key) or fragments(*key)
             entry(before + encode(fv.raw) + after if fv.raw else empty)
@@ -89,5 +103,10 @@ def slow_row(rec: Record, columns: tuple[str, ...], sources: SourcesText, batch_
     values += [batch_id, rec.line, rec.key, _dumps(sorted(derived)), sources.text(rec.line, entries)]
     values.append(sources.extra(rec.extra))
     if is_motor:
-        values += [checks_json(rec.checks), rec.flagged]
+        stored = checks_json(rec.checks)
+        if positional and not derived:  # checks computed again from the values when read, when they would be these
+            plain = plain_check_dicts(*(values[columns.index(n)] for n in PLAIN_CHECK_INPUTS))
+            if plain is not None and plain == check_dicts(rec.checks):
+                stored = PLAIN_CHECKS
+        values += [stored, rec.flagged]
     return tuple(values)
