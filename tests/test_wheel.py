@@ -83,7 +83,7 @@ def test_installed_wheel_upgrades_a_database_and_bootstraps_the_catalogue(instal
     url = f"sqlite:///{tmp_path / 'explicit.sqlite'}"
     res = _run(installed, tmp_path, "-m", "motorsel", "db", "upgrade", "--db", url)
     assert res.returncode == 0, res.stderr
-    assert res.stdout == f"{url}: upgraded from empty to 0003\n"
+    assert res.stdout == f"{url}: upgraded from empty to 0004\n"
     res = _run(installed, tmp_path, "-m", "motorsel", "catalog", "stats", "--json")  # default db: bootstrap
     assert res.returncode == 0, res.stderr
     stats = json.loads(res.stdout)

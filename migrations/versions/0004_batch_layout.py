@@ -94,6 +94,8 @@ def _to_layout_2(bind: Any, batches: Any, table: Any, is_motor: bool) -> None:
     for batch_id, file, layout in bind.execute(
         sa.select(batches.c.id, batches.c.file_name, batches.c.layout).where(batches.c.layout.is_not(None))
     ).all():
+        if not layout:  # (a JSON null)
+            continue
         cols = [table.c.id, table.c.sources, table.c.extra]
         if is_motor:
             cols += [table.c.checks, *(table.c[n] for n in _CHECK_INPUTS)]

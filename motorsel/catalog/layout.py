@@ -155,13 +155,17 @@ def stored_checks(stored: Any, values: Mapping[str, Any], layout: Mapping[str, A
 
 
 class Layouts:
-    """The layout and file name of each batch, read once each from ``import_batches``."""
+    """The layout and file name of each batch, read once each from ``import_batches``; ``writing``: the batch
+    being written (its id, :class:`FileText` and file name), whose layout is stored only when its file is."""
 
-    def __init__(self, conn: Connection) -> None:
+    def __init__(self, conn: Connection, writing: tuple[int, FileText, str] | None = None) -> None:
         self._conn = conn
         self._known: dict[int, tuple[dict[str, Any] | None, str]] = {}
+        self._writing = writing
 
     def __call__(self, batch_id: int) -> tuple[dict[str, Any] | None, str]:
+        if self._writing is not None and batch_id == self._writing[0]:
+            return self._writing[1].layout(), self._writing[2]
         known = self._known.get(batch_id)
         if known is None:
             from sqlalchemy import select

@@ -58,7 +58,7 @@ class ImportBatch(Base):
     # NULL for batches written before 0002 (importer version 1)
     import_format_version: Mapped[int | None] = mapped_column(Integer)
     # the text every layout-3 row of the batch shares (motorsel.catalog.layout; revision 0004); NULL: no such row
-    layout: Mapped[dict[str, Any] | None] = mapped_column(JSON)
+    layout: Mapped[dict[str, Any] | None] = mapped_column(JSON(none_as_null=True))
 
 
 class Motor(Base):

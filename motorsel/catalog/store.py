@@ -355,11 +355,8 @@ def _store_rows(
     if is_motor:
         insert_names += ["checks", "flagged"]
     insert = insert_sql(conn, table, insert_names)
-    # layout 3 (motorsel.catalog.layout) for a streamed file's new rows, else layout 2
-    sources: SourcesText | FileText = getattr(parsed, "sources_text", None) or SourcesText(file_name)
-    if type(sources) is FileText and sources.names != columns:
-        sources = SourcesText(file_name)
-    layouts = Layouts(conn)
+    sources = row_text(parsed, columns)
+    layouts = Layouts(conn, (batch_id, sources, file_name) if type(sources) is FileText else None)
 
     seen = WrittenOrSeen(index)
     for chunk in parsed.chunks(CHUNK_ROWS):
@@ -400,6 +397,14 @@ def _store_rows(
         result.inserted += len(inserts)
         result.updated += len(updates)
     return sources.layout() if type(sources) is FileText else None
+
+
+def row_text(parsed: RowSource, columns: tuple[str, ...]) -> SourcesText | FileText:
+    """What writes the new rows: layout 3 of :mod:`motorsel.catalog.layout` for a streamed file, else layout 2."""
+    text = getattr(parsed, "sources_text", None)
+    if type(text) is FileText and text.names == columns:
+        return text
+    return SourcesText(parsed.path.name)
 
 
 def _readable(row: dict[str, Any], layouts: Layouts, is_motor: bool) -> dict[str, Any]:
