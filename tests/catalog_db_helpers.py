@@ -178,3 +178,28 @@ def bundled_sqlite_fixture():
     import pytest
 
     return pytest.fixture(scope="session", name="bundled_sqlite")(_bundled_sqlite)
+
+
+def read_back(url: str) -> dict[tuple[str, str, str], tuple]:
+    """Every stored motor and gearhead row, by (table, vendor, part number): its columns, and its sources, extra
+    (as a list of items: the order counts) and checks as the readers see them, whatever the row's layout."""
+    from sqlalchemy import select
+
+    from motorsel.catalog import db
+    from motorsel.catalog.layout import Layouts, stored_checks, stored_extra, stored_sources
+    from motorsel.catalog.models import Gearhead, Motor
+
+    engine = db.make_engine(url)
+    out = {}
+    with engine.connect() as conn:
+        layouts = Layouts(conn)
+        for name, model in (("motor", Motor), ("gearhead", Gearhead)):
+            for row in conn.execute(select(model.__table__)).mappings():
+                layout, file = layouts(row["batch_id"])
+                sources = stored_sources(row["sources"], layout, file)
+                extra = stored_extra(row["extra"], layout)
+                checks = stored_checks(row["checks"], row, layout) if name == "motor" else None
+                values = {k: v for k, v in row.items() if k not in ("sources", "extra", "checks")}
+                out[(name, row["vendor"], row["part_number"])] = (values, sources, list(extra.items()), checks)
+    engine.dispose()
+    return out

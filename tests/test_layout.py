@@ -17,11 +17,11 @@ import re
 from pathlib import Path
 
 import pytest
+from catalog_db_helpers import read_back
 from sqlalchemy import select
 from typer.testing import CliRunner
 
 from motorsel.catalog import db, store
-from motorsel.catalog.layout import Layouts, stored_checks, stored_extra, stored_sources
 from motorsel.catalog.locate import bundled_files
 from motorsel.catalog.models import Gearhead, ImportBatch, Motor
 from motorsel.catalog.provenance import SourcesText
@@ -153,27 +153,9 @@ def test_show_prints_the_same_for_every_row(both):
         assert _STAMP.sub("T", new_text) == _STAMP.sub("T", old_text) and _STAMP.search(new_text)
 
 
-def _read_back(url: str) -> dict[tuple[str, str, str], tuple]:
-    """Every stored row's values, sources, extra and checks as the readers see them (any layout)."""
-    engine = db.make_engine(url)
-    out = {}
-    with engine.connect() as conn:
-        layouts = Layouts(conn)
-        for name, model in (("motor", Motor), ("gearhead", Gearhead)):
-            for row in conn.execute(select(model.__table__)).mappings():
-                layout, file = layouts(row["batch_id"])
-                sources = stored_sources(row["sources"], layout, file)
-                extra = stored_extra(row["extra"], layout)
-                checks = stored_checks(row["checks"], row, layout) if name == "motor" else None
-                values = {k: v for k, v in row.items() if k not in ("sources", "extra", "checks")}
-                out[(name, row["vendor"], row["part_number"])] = (values, sources, list(extra.items()), checks)
-    engine.dispose()
-    return out
-
-
 def test_every_row_reads_back_the_same(both):
     new_url, old_url, _, _ = both
-    new, old = _read_back(new_url), _read_back(old_url)
+    new, old = read_back(new_url), read_back(old_url)
     assert new.keys() == old.keys()
     for key, got in new.items():
         assert got == old[key], key
