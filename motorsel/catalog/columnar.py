@@ -41,6 +41,34 @@ def _plain_numbers(texts: list[str]) -> list[float] | None:
         return None
 
 
+def _given(texts: list[str], not_given: frozenset[str]) -> tuple[list[str], list[int]]:
+    """``texts`` with each "not given" text replaced by a given one (which changes neither the lengths, the
+    characters, the smallest and largest value nor the zeros :func:`fast_columns` looks at), and where they were.
+    With no text given at all, the texts as they are (which are not plain numbers)."""
+    present = not_given.intersection(texts)
+    if not present:
+        return texts, []
+    missing = sorted(r for text in present for r in _found(texts, text))
+    if len(missing) == len(texts):
+        return texts, []
+    stand_in = next(t for t in texts if t not in not_given)
+    given = list(texts)
+    for r in missing:
+        given[r] = stand_in
+    return given, missing
+
+
+def _found(values: list[str], x: str) -> list[int]:
+    """The positions of ``x`` in ``values`` (by ``list.index``: a column holds few "not given" texts)."""
+    out, r = [], -1
+    try:
+        while True:
+            r = values.index(x, r + 1)
+            out.append(r)
+    except ValueError:
+        return out
+
+
 def fast_values(cols: Columns, rows: list[list[str]]) -> list[tuple[Any, ...]]:
     """Per row, per plan entry of ``cols``: the SI value when the cell takes the fast path, else None."""
     columns = fast_columns(cols, rows)
@@ -69,15 +97,15 @@ def fast_columns(cols: Columns, rows: list[list[str]]) -> list[list[Any] | None]
             out.append(None)
             continue
         texts = list(map(str.strip, table[i]))
-        given = texts if not_given.isdisjoint(texts) else [t for t in texts if t not in not_given]
+        given, missing = _given(texts, not_given)
         numbers = _plain_numbers(given)
         if numbers:
-            si: list[Any] = [x * scale + offset for x in numbers]
+            # x * scale + offset of each, in C (the same products and sums: both operations commute exactly)
+            si: list[Any] = list(map(float(offset).__add__, map(float(scale).__mul__, numbers)))
             low, high = min(si), max(si)
             if (low > lo if lo_open else low >= lo) and high <= hi and not (zero_ng and 0.0 in numbers):
-                if given is not texts:  # a "not given" cell is read by read_row (its value is None)
-                    values = iter(si)
-                    si = [None if t in not_given else next(values) for t in texts]
+                for r in missing:  # a "not given" cell is read by read_row (its value is None)
+                    si[r] = None
                 out.append(si)
                 continue
         column: list[float | None] = []

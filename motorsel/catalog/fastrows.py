@@ -21,6 +21,7 @@ way when asked for (a stored row to merge with, a caller of ``parse_file``): the
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from motorsel.catalog.cells import CURRENCY, MAX_NUMBER_CHARS, MONEY, NUMBER, RowError, number_text, text_value
@@ -31,12 +32,11 @@ from motorsel.catalog.layout import PLAIN_CHECKS, FileText
 from motorsel.catalog.profiles import AUX_FIELDS, normalise_vendor
 from motorsel.catalog.provenance import dumps as _dumps
 from motorsel.catalog.provenance import encode_raw
-from motorsel.catalog.rows import derive_and_check, read_row
+from motorsel.catalog.rows import Columns, derive_and_check, read_row
 from motorsel.catalog.textfile import identifier_problem
 
 if TYPE_CHECKING:
     from motorsel.catalog.records import CheckResult, FieldValue, Record
-    from motorsel.catalog.rows import Columns
 
 _CONSTANT = "constant of the profile"
 #: the notes of the derived values (as motorsel.catalog.derive writes them)
@@ -131,9 +131,10 @@ def _entries(frag: tuple[str, str, str], raws: Any, values: list[Any]) -> list[s
     before, after, empty = frag
     enc = encode_raw
     if not before:  # the field's default entry: the raw text alone (an empty one too: enc("") is '""')
-        if None not in values:
-            return list(map(enc, raws))
-        return ["null" if v is None else enc(raw) for raw, v in zip(raws, values, strict=True)]
+        out = list(map(enc, raws))
+        for r in _found(values, None):
+            out[r] = "null"
+        return out
     return [
         "null" if v is None else (before + enc(raw) + after if raw else empty)
         for raw, v in zip(raws, values, strict=True)
@@ -177,16 +178,16 @@ def fast_records(
         give("vendor", _vendors(plan, raws, bad), raws, "", cols.vendor_col)
     else:
         give("vendor", [prof.vendor] * n, [""] * n, "", "", _CONSTANT)
-    pn_raws = [cols.fill(cols.part_number, row) for row in rows] if cols.part_number else []
+    pn_raws = _filled(cols.part_number, table, rows) if cols.part_number else []
     give("part_number", _part_numbers(cols, pn_raws, bad), pn_raws, "", cols.pn_col)
     keys: list[str | None] = nothing
     if cols.key:
-        keys = [cols.fill(cols.key, row) for row in rows]
+        keys = _filled(cols.key, table, rows)
         for r, key in enumerate(keys):
             if (not key.isprintable() and identifier_problem(key)) or len(key) > KEY_LENGTH:  # type: ignore[union-attr]
                 bad[r] = 1
     if cols.name_template:
-        texts = [cols.fill(cols.name_template, row) for row in rows]
+        texts = _filled(cols.name_template, table, rows)
         limit = TEXT_LENGTH["name"]
         for r, text in enumerate(texts):
             if len(text) > limit:
@@ -356,29 +357,52 @@ def _numbers(
 def _unconverted(not_given: frozenset[str], zero_ng: bool, vals: list[Any], raws: Any, bad: bytearray) -> None:
     """Mark the rows whose cell of a plain number column was not converted: a "not given" text is None, so is
     0 where it means "not given"; anything else (out of range, too long) is an error of the per-row way."""
-    for r, v in enumerate(vals):
-        if v is None:
-            text = raws[r].strip()
-            if text in not_given:
-                continue
-            if zero_ng and len(text) <= MAX_NUMBER_CHARS and NUMBER.match(text) and float(text) == 0.0:
-                continue
-            bad[r] = 1
+    for r in _found(vals, None):
+        text = raws[r].strip()
+        if text in not_given:
+            continue
+        if zero_ng and len(text) <= MAX_NUMBER_CHARS and NUMBER.match(text) and float(text) == 0.0:
+            continue
+        bad[r] = 1
+
+
+def _found(values: list[Any], x: Any) -> Iterator[int]:
+    """The positions of ``x`` in ``values``, found by ``list.index`` (most columns hold none or a few)."""
+    if x not in values:
+        return
+    r = -1
+    try:
+        while True:
+            r = values.index(x, r + 1)
+            yield r
+    except ValueError:
+        return
 
 
 def _extra(plan: FastPlan, table: list[tuple[str, ...]], n: int) -> list[str]:
-    """Each row's unmapped cells (and the auxiliary columns' text) as JSON, as ``FileText.extra`` writes them."""
+    """Each row's unmapped cells (and the auxiliary columns' text) as JSON, as ``FileText.extra`` writes them: a
+    list of the cells, ``null`` for a blank one."""
     enc = encode_raw
     parts = []
     for i in plan.extra:
         cells = table[i]
-        if all(map(str.strip, cells)):  # no blank cell (the common case)
-            parts.append(list(map(enc, cells)))
-        else:
-            parts.append([enc(c) if c.strip() else "null" for c in cells])
+        out = list(map(enc, cells))
+        stripped = list(map(str.strip, cells))
+        for r in _found(stripped, ""):  # a blank cell
+            out[r] = "null"
+        parts.append(out)
     if not parts:
         return ["[]"] * n
     return ["[" + ",".join(row) + "]" for row in zip(*parts, strict=True)]
+
+
+def _filled(parts: list[tuple[str, int]], table: list[tuple[str, ...]], rows: list[list[str]]) -> list[str]:
+    """:meth:`motorsel.catalog.rows.Columns.fill` of every row, a column at a time for a one-column template."""
+    if len(parts) == 2:
+        (before, i), (after, _) = parts
+        stripped = list(map(str.strip, table[i]))
+        return stripped if not before and not after else [before + text + after for text in stripped]
+    return [Columns.fill(parts, row) for row in rows]
 
 
 def _derive_motors(

@@ -376,6 +376,10 @@ def _store_rows(
         inserts: list[tuple] = []
         updates: list[dict[str, Any]] = []
         kept: dict[tuple[str, str], int] = {}
+        if not existing:  # every row new (a file imported the first time): the common case of a large file
+            inserts = [new_row(rec, columns, sources, batch_id, is_motor) for rec in records]
+            result.flagged += sum(rec.flagged for rec in records) if is_motor else 0
+            records = []
         for rec in records:
             old = existing.get((rec.vendor, rec.part_number))
             if old is None:

@@ -302,7 +302,7 @@ def csv_rows(fh: BinaryIO, encoding: str, name: str) -> Iterator[tuple[int, list
         for row in reader:
             start = feed.row_start
             feed.next_row()
-            if row and any(cell.strip() for cell in row):
+            if row and any(map(str.strip, row)):
                 yield start, row
     except csv.Error as exc:
         raise CatalogError(f"{name} line {feed.row_start}: not readable as CSV ({exc})") from None
