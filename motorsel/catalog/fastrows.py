@@ -154,11 +154,13 @@ def fast_records(
         return [None] * n
     prof, width = cols.prof, cols.n
     bad = bytearray(n)  # 1: read the row the per-row way
-    pad = [""] * width
-    for r, row in enumerate(cells):
-        if len(row) != width:
-            bad[r] = 1
-    rows = [row if len(row) == width else pad for row in cells]  # a short or long row is read the per-row way
+    rows = cells
+    if min(map(len, cells)) != width or max(map(len, cells)) != width:  # a short or long row: the per-row way
+        pad = [""] * width
+        for r, row in enumerate(cells):
+            if len(row) != width:
+                bad[r] = 1
+        rows = [row if len(row) == width else pad for row in cells]
     table = list(zip(*rows, strict=True))
     names = plan.names
     nothing: list[Any] = [None] * n
@@ -183,15 +185,17 @@ def fast_records(
     keys: list[str | None] = nothing
     if cols.key:
         keys = _filled(cols.key, table, rows)
-        for r, key in enumerate(keys):
-            if (not key.isprintable() and identifier_problem(key)) or len(key) > KEY_LENGTH:  # type: ignore[union-attr]
-                bad[r] = 1
+        if not all(map(str.isprintable, keys)) or max(map(len, keys)) > KEY_LENGTH:  # type: ignore[arg-type]
+            for r, key in enumerate(keys):
+                if (not key.isprintable() and identifier_problem(key)) or len(key) > KEY_LENGTH:  # type: ignore[union-attr]
+                    bad[r] = 1
     if cols.name_template:
         texts = _filled(cols.name_template, table, rows)
         limit = TEXT_LENGTH["name"]
-        for r, text in enumerate(texts):
-            if len(text) > limit:
-                bad[r] = 1
+        if max(map(len, texts)) > limit:
+            for r, text in enumerate(texts):
+                if len(text) > limit:
+                    bad[r] = 1
         give("name", texts, texts, "", "")
     for fname, value in prof.constants:
         give(fname, [value] * n, [""] * n, "", "", _CONSTANT)
@@ -217,9 +221,8 @@ def fast_records(
     for fname in cols.required:
         k = plan.slot.get(fname)
         column_values = values[k] if k is not None else nothing
-        for r, v in enumerate(column_values):
-            if v is None:
-                bad[r] = 1
+        for r in _found(column_values, None):
+            bad[r] = 1
     extra = _extra(plan, table, n)
     derived = _derive_motors(plan, values, entries, aux, bad, n) if prof.table == "motor" else None
     if prof.table != "motor":
@@ -271,6 +274,11 @@ def _part_numbers(cols: Columns, pn_raws: list[str], bad: bytearray) -> list[str
     """The part number of each row (from its filled template), as the per-row way reads and checks it."""
     prof = cols.prof
     regex, not_given, limit = cols.pn_regex, prof.not_given, TEXT_LENGTH["part_number"]
+    if regex is None:  # the common case, a column at a time: every part number given, printable, short enough
+        stripped = list(map(str.strip, pn_raws))
+        if (all(stripped) and not_given.isdisjoint(stripped) and all(map(str.isprintable, stripped))
+                and max(map(len, stripped)) <= limit):  # fmt: skip
+            return stripped  # type: ignore[return-value]
     out: list[str | None] = []
     for r, pn in enumerate(pn_raws):
         if regex is not None:
@@ -388,8 +396,12 @@ def _extra(plan: FastPlan, table: list[tuple[str, ...]], n: int) -> list[str]:
         cells = table[i]
         out = list(map(enc, cells))
         stripped = list(map(str.strip, cells))
-        for r in _found(stripped, ""):  # a blank cell
-            out[r] = "null"
+        blanks = stripped.count("")
+        if blanks > len(stripped) // 8:  # many blank cells
+            out = [e if t else "null" for e, t in zip(out, stripped, strict=True)]
+        elif blanks:
+            for r in _found(stripped, ""):
+                out[r] = "null"
         parts.append(out)
     if not parts:
         return ["[]"] * n
