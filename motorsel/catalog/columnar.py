@@ -48,7 +48,7 @@ def _given(texts: list[str], not_given: frozenset[str]) -> tuple[list[str], list
     present = not_given.intersection(texts)
     if not present:
         return texts, []
-    missing = sorted(r for text in present for r in _found(texts, text))
+    missing = sorted(r for text in present for r in found(texts, text))
     if len(missing) == len(texts):
         return texts, []
     stand_in = next(t for t in texts if t not in not_given)
@@ -58,9 +58,13 @@ def _given(texts: list[str], not_given: frozenset[str]) -> tuple[list[str], list
     return given, missing
 
 
-def _found(values: list[str], x: str) -> list[int]:
-    """The positions of ``x`` in ``values`` (by ``list.index``: a column holds few "not given" texts)."""
-    out, r = [], -1
+def found(values: list[Any], x: Any) -> list[int]:
+    """The positions of ``x`` in ``values``, by ``list.index`` (a column holds none or a few: "not given" texts,
+    Nones, blank cells)."""
+    out: list[int] = []
+    if x not in values:
+        return out
+    r = -1
     try:
         while True:
             r = values.index(x, r + 1)

@@ -21,11 +21,11 @@ way when asked for (a stored row to merge with, a caller of ``parse_file``): the
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from motorsel.catalog.cells import CURRENCY, MAX_NUMBER_CHARS, MONEY, NUMBER, RowError, number_text, text_value
 from motorsel.catalog.checks import check_values, plain_flagged
+from motorsel.catalog.columnar import found
 from motorsel.catalog.derive import RATIO_DISAGREEMENT
 from motorsel.catalog.fields import GEARHEAD_FIELD_NAMES, KEY_LENGTH, MOTOR_FIELD_NAMES, RANGES, TEXT_LENGTH
 from motorsel.catalog.layout import PLAIN_CHECKS, FileText
@@ -132,7 +132,7 @@ def _entries(frag: tuple[str, str, str], raws: Any, values: list[Any]) -> list[s
     enc = encode_raw
     if not before:  # the field's default entry: the raw text alone (an empty one too: enc("") is '""')
         out = list(map(enc, raws))
-        for r in _found(values, None):
+        for r in found(values, None):
             out[r] = "null"
         return out
     return [
@@ -221,7 +221,7 @@ def fast_records(
     for fname in cols.required:
         k = plan.slot.get(fname)
         column_values = values[k] if k is not None else nothing
-        for r in _found(column_values, None):
+        for r in found(column_values, None):
             bad[r] = 1
     extra = _extra(plan, table, n)
     derived = _derive_motors(plan, values, entries, aux, bad, n) if prof.table == "motor" else None
@@ -365,26 +365,13 @@ def _numbers(
 def _unconverted(not_given: frozenset[str], zero_ng: bool, vals: list[Any], raws: Any, bad: bytearray) -> None:
     """Mark the rows whose cell of a plain number column was not converted: a "not given" text is None, so is
     0 where it means "not given"; anything else (out of range, too long) is an error of the per-row way."""
-    for r in _found(vals, None):
+    for r in found(vals, None):
         text = raws[r].strip()
         if text in not_given:
             continue
         if zero_ng and len(text) <= MAX_NUMBER_CHARS and NUMBER.match(text) and float(text) == 0.0:
             continue
         bad[r] = 1
-
-
-def _found(values: list[Any], x: Any) -> Iterator[int]:
-    """The positions of ``x`` in ``values``, found by ``list.index`` (most columns hold none or a few)."""
-    if x not in values:
-        return
-    r = -1
-    try:
-        while True:
-            r = values.index(x, r + 1)
-            yield r
-    except ValueError:
-        return
 
 
 def _extra(plan: FastPlan, table: list[tuple[str, ...]], n: int) -> list[str]:
@@ -400,7 +387,7 @@ def _extra(plan: FastPlan, table: list[tuple[str, ...]], n: int) -> list[str]:
         if blanks > len(stripped) // 8:  # many blank cells
             out = [e if t else "null" for e, t in zip(out, stripped, strict=True)]
         elif blanks:
-            for r in _found(stripped, ""):
+            for r in found(stripped, ""):
                 out[r] = "null"
         parts.append(out)
     if not parts:

@@ -4,7 +4,8 @@ Every field entry says: the original cell text (``raw``), its unit text (``unit`
 (``column``), whether motorsel derived the value (``derived``) and how (``note``), and the file and line
 that gave it (``file``, ``line``).
 
-Two layouts exist in stored databases, and :func:`expand_sources` reads both:
+Two layouts are written here, and :func:`expand_sources` reads both (a third, layout 3 of
+:mod:`motorsel.catalog.layout`, refers to its batch; :func:`motorsel.catalog.layout.stored_sources` reads all three):
 
 * layout 1 (importer versions 1 and 2): ``{field: {raw, unit, column, derived, note, file, line}}``, every
   key of every entry written (about 170 bytes a field, 4 KB a maxon row);

@@ -7,9 +7,11 @@
   the batches written before schema revision 0002) does not count: the file is stored again, so that fields
   the older importer did not read (the winding's thermal time constant) reach the rows.
 * Rows keep the batch id and line that last wrote them, the row key, the names of derived fields, and per
-  field the original text, unit, column, file and line (``sources``, layout of
-  :mod:`motorsel.catalog.provenance`: the file and line once per row; rows written by an older importer hold
-  the older layout, which every reader accepts).
+  field the original text, unit, column, file and line (``sources``).  A streamed file's new rows are written in
+  layout 3 of :mod:`motorsel.catalog.layout` (the text its rows share kept once, in the batch's ``layout``;
+  plain checks computed again from the values when read); an update, and a file parsed in memory, in layout 2
+  of :mod:`motorsel.catalog.provenance` (the file and line once per row); rows written by an older importer
+  hold layout 1.  Every reader reads all three through :mod:`motorsel.catalog.layout`.
 * A second source for the same vendor + part number is merged field by field: a printed value replaces
   anything; a derived value never replaces a printed value from another file; a value the new file does not
   give keeps the old one, unless the old one came from a file of the same name (the datasheet dropped it).
@@ -58,6 +60,8 @@ SLEEP_HOOK_ENV = "MOTORSEL_TEST_STORE_SLEEP"
 #: 2 of :mod:`motorsel.catalog.provenance` (file and line once per row); 4 = schema revision 0003 (gearhead input
 #: speeds) with the bundled maxon gearhead pages file and the profiles' [[skip]] rules (raised so that a database
 #: seeded before re-imports its bundled files, the new one among them: a bundled file never imported is not "stale").
+#: (Schema revision 0004, layout 3, did not raise it: a file stored in layout 2 reads exactly as in layout 3, so
+#: storing it again would change nothing any reader sees.)
 IMPORT_FORMAT_VERSION = 4
 
 #: objects allocated between two collections of the youngest generation while a file is stored
