@@ -157,3 +157,27 @@ def test_a_profile_giving_a_field_twice_is_read_row_by_row(tmp_path):
     sheet = open_datasheet(data, profile)
     records = [rec for chunk in sheet.chunks() for rec in chunk]
     assert sheet._fast is None and not any(type(r) is FastRecord for r in records)
+
+
+@pytest.mark.parametrize(
+    "cell", ["€114.36", "€80.64*", "€0.5", "€7", "€ 1.5", "€1,234.56", "€1.", "€.5", "€1e3", "€\u0661\u0662", "€1.5**",
+             "€1.5 *", "114.36", "€1.5€", "€99999999999999999999", "€1" + "0" * 80, "CHF 12.00", "On request"],
+)  # fmt: skip
+def test_a_plain_euro_column_reads_as_cell_by_cell(cell, tmp_path):
+    """The maxon price column read at once (columnar.plain_euros) only when every cell reads so cell by cell."""
+    from motorsel.catalog.cells import MONEY, number_text
+    from motorsel.catalog.columnar import plain_euros
+
+    sheet = open_datasheet(next(p for p in TABLE_FILES if p.name == "maxon_web_2019_ekrimsk.csv"))
+    cols = sheet._cols
+    entry = next(e for e in cols.plan if e[1] == "price")
+    scale, offset, cmap = entry[4], entry[5], entry[12]
+    raws = ["€114.36", cell, "€80.64*"]
+    got = plain_euros(cols, entry, raws)
+    if got is None:  # read cell by cell: only a cell that is not a plain number of euros may send it there
+        assert cell not in ("€114.36", "€80.64*", "€0.5", "€7")
+        return
+    for raw, value in zip(raws, got, strict=True):  # what the per-row way reads (cells.number_text, MONEY)
+        assert value == float(number_text(raw, sheet.prof, cmap)) * scale + offset
+        assert MONEY.match(raw.strip()).group(1) == "€"
+    assert cell in ("€114.36", "€80.64*", "€0.5", "€7")

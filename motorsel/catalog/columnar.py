@@ -14,9 +14,13 @@ path.  Nothing here raises.
 
 from __future__ import annotations
 
+import math
+import operator
+import re
 from typing import TYPE_CHECKING, Any
 
 from motorsel.catalog.cells import MAX_NUMBER_CHARS, NUMBER
+from motorsel.catalog.fields import RANGES
 
 if TYPE_CHECKING:
     from motorsel.catalog.rows import Columns
@@ -123,3 +127,29 @@ def fast_columns(cols: Columns, rows: list[list[str]]) -> list[list[Any] | None]
             column.append(None)
         out.append(column)
     return out
+
+
+#: a price as a plain number of euros, maxon's footnote star allowed (MONEY reads it so: the number, "EUR")
+_PLAIN_EURO = re.compile(r"€([0-9]+(?:\.[0-9]+)?)\*?")
+_GROUP_1 = operator.methodcaller("group", 1)
+
+
+def plain_euros(cols: Columns, entry: tuple[Any, ...], raws: Any) -> list[float] | None:
+    """A money column whose every cell is a plain number of euros (``€114.36``, ``€80.64*``) read a column
+    at a time, when every value is in its range and "0 means not given" does not apply; else None."""
+    name, scale, offset, zero_ng, cmap = entry[1], entry[4], entry[5], entry[9], entry[12]
+    prof = cols.prof
+    if cmap.transform != "money" or cmap.split is not None or prof.thousands or prof.decimal != "." or zero_ng:
+        return None
+    matches = list(map(_PLAIN_EURO.fullmatch, raws))
+    if not matches or None in matches or max(map(len, raws)) > MAX_NUMBER_CHARS or not prof.not_given.isdisjoint(raws):
+        return None
+    numbers = list(map(float, map(_GROUP_1, matches)))
+    si = list(map(float(offset).__add__, map(float(scale).__mul__, numbers)))
+    low, high = min(si), max(si)
+    rng = RANGES.get(name)
+    if not (math.isfinite(low) and math.isfinite(high)) or (
+        rng is not None and not (rng.contains(low) and rng.contains(high))
+    ):
+        return None
+    return si

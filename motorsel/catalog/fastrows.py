@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 from motorsel.catalog.cells import CURRENCY, MAX_NUMBER_CHARS, MONEY, NUMBER, RowError, number_text, text_value
 from motorsel.catalog.checks import check_values, plain_flagged
-from motorsel.catalog.columnar import found
+from motorsel.catalog.columnar import found, plain_euros
 from motorsel.catalog.derive import RATIO_DISAGREEMENT
 from motorsel.catalog.fields import GEARHEAD_FIELD_NAMES, KEY_LENGTH, MOTOR_FIELD_NAMES, RANGES, TEXT_LENGTH
 from motorsel.catalog.layout import PLAIN_CHECKS, FileText
@@ -327,6 +327,9 @@ def _numbers(
     prof, memo = cols.prof, cols.memo
     rng = RANGES.get(name)
     money = cmap.transform == "money" and name == "price"
+    plain = plain_euros(cols, entry, raws)
+    if plain is not None:
+        return plain, (["EUR"] * len(plain) if money else None)
     out: list[float | None] = []
     currency: list[str | None] = []
     for r, raw in enumerate(raws):
