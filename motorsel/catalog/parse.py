@@ -167,7 +167,14 @@ class Datasheet:
                     clean = clean_rows(cells)
                     fast = [None] * len(batch) if plan is None else \
                         fast_records(plan, cols, [line for line, _ in batch], cells, columns, clean)  # fmt: skip
-                for k, (line, row) in enumerate(batch):
+                whole = cols is not None and not skips and None not in fast
+                if whole:  # every row read a column at a time: the chunks the loop below would make
+                    self.n_rows += len(batch)
+                    buf.extend(fast)
+                    while len(buf) >= size:
+                        yield buf[:size]
+                        buf = buf[size:]
+                for k, (line, row) in enumerate(() if whole else batch):
                     self.n_rows += 1
                     try:
                         if cols is None:
@@ -210,6 +217,12 @@ class Datasheet:
         known, known_keys = seen.lines("p", idents), seen.lines("k", keys) if keys else {}
         new: dict[tuple[str, str], int] = {}
         new_keys: dict[tuple[str, str], int] = {}
+        lines = [r.line for r in chunk]
+        if not known and not known_keys and len(set(idents)) == len(idents) and len({k for _, k in keys}) == len(keys):
+            seen.add("p", dict(zip(idents, lines, strict=True)))  # no row repeats another (the common case)
+            if keys:
+                seen.add("k", {("", r.key): r.line for r in chunk if r.key is not None})
+            return list(chunk)
         kept = []
         for rec, ident in zip(chunk, idents, strict=True):
             first = known.get(ident) or new.get(ident)
