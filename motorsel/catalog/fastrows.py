@@ -54,13 +54,23 @@ class FastRecord:
     __slots__ = ("_checks", "_cols", "_full", "_row", "checks_json", "derived", "entries", "extra_json", "flagged",
                  "key", "line", "names", "part_number", "table", "text", "values", "vendor")  # fmt: skip
 
-    def __init__(self, cols: Columns, row: list[str], line: int, names: tuple[str, ...]) -> None:
-        self._cols, self._row, self.line, self.names = cols, row, line, names
-        self._full: Record | None = None
-        self.table = "motor" if cols.prof.table == "motor" else "gearhead"
-        self._checks: list[CheckResult] | None = []
-        self.checks_json: str | None = None  # the checks as stored, when written directly
-        self.flagged = False
+    def __init__(
+        self,
+        plan: FastPlan,
+        row: list[str],
+        line: int,
+        values: tuple[Any, ...],
+        key: str | None,
+        entries: str,
+        extra_json: str,
+        derived: tuple[str, list[CheckResult] | None, str | None, bool],
+    ) -> None:
+        self._cols, self._row, self.line, self.names, self.table = plan.cols, row, line, plan.names, plan.table
+        self.values, self.text, self.vendor, self.part_number = values, plan.sources, values[0], values[1]
+        self.key, self.entries, self.extra_json, self._full = key, entries, extra_json, None
+        #: the derived names' JSON, the checks (None: read them the per-row way when asked for), the checks as
+        #: stored when written directly, whether one fails
+        self.derived, self._checks, self.checks_json, self.flagged = derived
 
     def full(self) -> Record:
         """The row read the per-row way (the same record)."""
@@ -95,6 +105,7 @@ class FastPlan:
         prof = cols.prof
         self.names = MOTOR_FIELD_NAMES if prof.table == "motor" else GEARHEAD_FIELD_NAMES
         self.slot = {name: k for k, name in enumerate(self.names)}
+        self.cols, self.table = cols, "motor" if prof.table == "motor" else "gearhead"
         self.extra = [i for _, i in [*cols.extra, *cols.aux_columns]]
         self.sources = FileText(self.names, [col for col, _ in [*cols.extra, *cols.aux_columns]])
         self.vendor_memo: dict[str, str | None] = {}
@@ -228,7 +239,7 @@ def fast_records(
     if prof.table != "motor":
         _doubtful_ratios(values[plan.slot["ratio"]], aux.get("nominal_ratio"), bad)
     out: list[FastRecord | None] = [None] * n
-    no_derived = _dumps([])
+    no_derived = _dumps([])  # a gearhead's: nothing derived, no checks
     nulls = ["null"] * n
     given = [nulls if e is None else e for e in entries]
     for r, (row_values, row_entries) in enumerate(
@@ -236,17 +247,8 @@ def fast_records(
     ):
         if bad[r]:
             continue
-        rec = FastRecord(cols, cells[r], lines[r], names)
-        rec.values, rec.text = row_values, plan.sources
-        rec.vendor, rec.part_number = row_values[0], row_values[1]
-        rec.key = keys[r]
-        rec.entries = ",".join(row_entries)
-        rec.extra_json = extra[r]
-        if derived is not None:
-            rec.derived, rec._checks, rec.checks_json, rec.flagged = derived[r]
-        else:
-            rec.derived = no_derived
-        out[r] = rec
+        out[r] = FastRecord(plan, cells[r], lines[r], row_values, keys[r], ",".join(row_entries), extra[r],
+                            derived[r] if derived is not None else (no_derived, [], None, False))  # fmt: skip
     return out
 
 
