@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import csv
 import io
+import itertools
 import re
 from collections.abc import Iterator
 from contextlib import closing as _closing
@@ -265,10 +266,7 @@ def _read_batch(rows: Iterator[tuple[int, list[str]]], size: int) -> tuple[list,
     """The next ``size`` rows (fewer at the end) and the error that stopped the reading early, if any."""
     batch: list[tuple[int, list[str]]] = []
     try:
-        for item in rows:
-            batch.append(item)
-            if len(batch) >= size:
-                break
+        batch.extend(itertools.islice(rows, size))  # (the rows read before an error stay in the list)
     except CatalogError as exc:
         return batch, exc
     return batch, None

@@ -31,6 +31,7 @@ there).  Compatibility lists are stored by :mod:`motorsel.catalog.store_compat`.
 from __future__ import annotations
 
 import gc
+import operator
 import os
 import time
 from collections.abc import Iterator
@@ -70,6 +71,9 @@ _GC_YOUNG = 100_000
 #: SQLite page cache (KiB) of the database and of the temporary duplicate index while a file is stored (the
 #: default 2 MB cannot hold the indexes of a 200,000-row file: 10 % of its import time went to re-reading pages)
 _SQLITE_CACHE_KIB = 16_384
+
+_IDENT, _FLAGGED = operator.attrgetter("vendor", "part_number"), operator.attrgetter("flagged")
+_FIRST, _SECOND = operator.itemgetter(0), operator.itemgetter(1)
 
 #: Rows parsed, checked against the database and written at a time (memory is bounded by this, not the file).
 CHUNK_ROWS = 500
@@ -367,9 +371,13 @@ def _store_rows(
         # the stored rows of this chunk only, by vendor + part number (the unique index); one this file wrote
         # makes the row a second one of its vendor + part number
         existing: dict[tuple[str, str], dict[str, Any]] = {}
+        idents = list(map(_IDENT, chunk))
         by_vendor: dict[str, list[str]] = {}
-        for rec in chunk:
-            by_vendor.setdefault(rec.vendor, []).append(rec.part_number)
+        if len(vendors := set(map(_FIRST, idents))) == 1:  # one vendor (the common case)
+            by_vendor[vendors.pop()] = list(map(_SECOND, idents))
+        else:
+            for vendor, part in idents:
+                by_vendor.setdefault(vendor, []).append(part)
         for vendor, parts in by_vendor.items():
             for part in batched(parts, 500):
                 sel = select(*selected).where(table.c.vendor == vendor, table.c.part_number.in_(part))
@@ -382,7 +390,7 @@ def _store_rows(
         kept: dict[tuple[str, str], int] = {}
         if not existing:  # every row new (a file imported the first time): the common case of a large file
             inserts = [new_row(rec, columns, sources, batch_id, is_motor) for rec in records]
-            result.flagged += sum(rec.flagged for rec in records) if is_motor else 0
+            result.flagged += sum(map(_FLAGGED, records)) if is_motor else 0
             records = []
         for rec in records:
             old = existing.get((rec.vendor, rec.part_number))
