@@ -240,8 +240,7 @@ def fast_records(
         _doubtful_ratios(values[plan.slot["ratio"]], aux.get("nominal_ratio"), bad)
     out: list[FastRecord | None] = [None] * n
     no_derived = _dumps([])  # a gearhead's: nothing derived, no checks
-    nulls = ["null"] * n
-    given = [nulls if e is None else e for e in entries]
+    given = [["null"] * n if e is None else e for e in entries]
     for r, (row_values, row_entries) in enumerate(
         zip(zip(*values, strict=True), zip(*given, strict=True), strict=True)
     ):
@@ -444,6 +443,11 @@ def _derive_motors(
     for name in frag:
         given = entries[slot[name]]
         derived_entries[name] = entries[slot[name]] = ["null"] * n if given is None else given
+    if None not in torque and None not in current and None not in speed:  # nothing to derive in any row
+        flags = list(map(plain_flagged, inertia, speed, torque, t_m, voltage, resistance, k_t))
+        if None not in flags:  # every row's checks made with finite numbers (the common case)
+            text = plan.derived_json.setdefault((), _dumps([]))
+            return [(text, None, PLAIN_CHECKS, f) for f in flags]
     out: list[Any] = [None] * n
     cache = plan.derived_json
     for r in range(n):
