@@ -18,38 +18,45 @@ Scenarios:
    against the same import into an empty database (the old code read every stored maxon row).
 
 Measured on the 2-core development machine shared with other jobs (so +-50 %), maxon rows, 77 MB, 200,000 rows,
-the import pinned to one core (``taskset``).  Each of the last two columns was measured back to back with the code
-before it, under the same load (the "columnar numbers" column: load average 2.5-2.9, the same old code took 27.8 s
-wall, 27.0 s CPU on the quiet machine just before; "columnar rows": load average 2.1-2.2, old and new code run
-old, new, new, old; "(2x)": against the same file into an empty database):
+the import pinned to one core (``taskset``) up to "columnar rows".  Each of the last three columns was measured back
+to back with the code before it, under the same load (the "columnar numbers" column: load average 2.5-2.9, the same
+old code took 27.8 s wall, 27.0 s CPU on the quiet machine just before; "columnar rows": load average 2.1-2.2, old
+and new code run old, new, new, old; "layout 3": load average 1.8-3.2 (both cores busy with other sessions' test
+runs), old and new code interleaved, CPU = user + system time of the import, from ``/usr/bin/time``; "(2x)":
+against the same file into an empty database):
 
-=========================  ============  ================  ==================  ==================  ==================
-                           parse_file    streamed, chunks  compact sources     columnar numbers    columnar rows
-=========================  ============  ================  ==================  ==================  ==================
-large import, wall         81 s          61-72 s           27.8-40 s           29.5-34 s           16.8-17.0 s
-large import, CPU                        56-65 s           27-29 s             24 s (23-26 s)      15.9-16.2 s
-large import, peak RSS     5,465 MB      100 MB            123-140 MB          104 MB              105 MB
-database size                            1,247 MB          839 MB              839 MB (same rows)  839 MB (same rows)
-re-import, unchanged file  27.4 s        1.2-3.5 s         1.2-2.1 s           1.7 s (1.2 s)       1.3-1.4 s
-641-row file into full db  27.9 s (25x)  1.2-3.5 s (1-3x)  1.1-1.5 s (1.5-2x)  1.1-1.7 s (1.2-2x)  1.2-1.3 s (2-2.3x)
-=========================  ============  ================  ==================  ==================  ==================
+=========================  ==================  ==================  ==================  ====================
+                           compact sources     columnar numbers    columnar rows       layout 3
+=========================  ==================  ==================  ==================  ====================
+large import, wall         27.8-40 s           29.5-34 s           16.8-17.0 s         9.8-12.6 s
+large import, CPU          27-29 s             24 s (23-26 s)      15.9-16.2 s         9.1-11.6 s
+large import, peak RSS     123-140 MB          104 MB              105 MB              102 MB
+database size              839 MB              839 MB (same rows)  839 MB (same rows)  221 MB (same rows)
+re-import, unchanged file  1.2-2.1 s           1.7 s (1.2 s)       1.3-1.4 s           1.0-2.1 s
+641-row file into full db  1.1-1.5 s (1.5-2x)  1.1-1.7 s (1.2-2x)  1.2-1.3 s (2-2.3x)  0.8-1.9 s (1.0-1.5x)
+=========================  ==================  ==================  ==================  ====================
 
-The < 10 s target is still not met: the last step takes 33-39 % less CPU than the code before it (23.3-26.2 s
-CPU in the same runs), not the 3x needed.  It reads a chunk's rows column by column into the rows to store
-(``motorsel.catalog.fastrows``): no ``FieldValue`` object per field; the values, the ``sources`` entries (one
-cached JSON fragment per field and column, the raw text encoded per cell), the unmapped cells' JSON and the
-checks' JSON (written directly in the common case, ``checks.plain_checks_json``) are made a column at a time; a
-row with anything unusual (a bad cell, a short row, a derived value out of range, ...) or a profile that gives a
-field twice is read the per-row way as before, which raises every error.  Per row (200,000 rows, a pyinstrument
-profile, which inflates every figure by ~1.5x, taken before the checks' JSON was written directly): reading the
-CSV ~8 us, the number columns ~8 us, the column path ~45 us (checks ~13, unmapped
-cells ~11, sources entries ~9), serialising the insert tuple ~12 us (the checks' float ``repr`` and messages), the
-SQLite inserts and the commit's WAL checkpoint ~30 us (plus 3-4 s of system time writing 839 MB twice: WAL and
-checkpoint), the stored-row lookups ~7 us.  What is left is mostly the bytes: a stored maxon row is ~4.2 KB
-(``sources`` 2.0 KB, ``extra`` 0.76 KB, ``checks`` 0.57 KB), which SQLite's 4 KB pages hold as one page and an
-overflow page each.  Per-file column and unit text in ``sources`` (a schema change, not made yet) would cut
-``sources`` to ~0.35 KB, but a row only gets to two per page below ~2 KB, so the unmapped cells' column names
-would need the same treatment; and the checks' JSON is a third of the remaining Python time.
+The two first steps, for the record: ``parse_file`` 81 s wall, 5,465 MB peak RSS, re-import 27.4 s, the 641-row
+file into a full database 27.9 s (25x); streamed in chunks 61-72 s wall, 56-65 s CPU, 100 MB, database 1,247 MB,
+re-import and the 641-row file 1.2-3.5 s (1-3x).
+
+"layout 3" (schema revision 0004, :mod:`motorsel.catalog.layout`): the same runs took the "columnar rows" code
+14.5-19 s CPU (median 15.8 s), the new code 9.1-11.6 s (median ~10 s): 0.6-0.65 of it in every pair.  The < 10 s
+target is met on a machine with a core to spare and missed by up to 15 % when both cores are busy with other jobs
+(the CPU time of the same code then grows by as much).  What it took: the text every row of a file shares (the
+field order, each field's unit, column and note, the unmapped columns' names, the checks' tolerances) is kept once,
+in the batch (``import_batches.layout``); a new row's ``sources`` is the list of its raw cell texts, its ``extra``
+the list of its unmapped cells, its checks (the common case: nothing derived, all three made with finite numbers)
+the marker ``{"v": 3}``, computed again from its stored values when read.  A stored maxon row went from ~4.2 KB
+to ~1.1 KB (sources 2.0 KB -> 0.30 KB, extra 0.79 -> 0.25 KB, checks 0.57 KB -> 7 bytes), four rows to a page:
+the SQLite inserts, the commit's WAL checkpoint and the system time (writing the bytes twice) fell from ~8 s to
+~3 s.  The Python work fell by a third: no checks' JSON or messages (only whether one fails), the price column of
+plain euros, templates, "not given" cells, blank cells and the per-row checks of a chunk read a column at a time,
+a chunk whose every row is new or read a column at a time taken whole.  Per row (cProfile, 200,000 rows, ~11 s
+in all): SQLite inserts, commit ~2.7 s; reading the CSV ~1.4 s; the number columns ~1.3 s; the column path ~2.9
+s (unmapped cells 0.75, sources entries 0.4, checks' flags 0.5); the chunk's stored-row lookups ~0.5 s.  What is
+left is spread thin: the csv module's parse, the 36 bound parameters and 3 index entries of each SQLite insert,
+and the per-row objects (a record and an insert tuple per row).
 
 Prints figures, asserts nothing, is never run by the tests.  Run:
 ``python benchmarks/bench_import_large.py [--rows 200000] [--keep DIR]``.
