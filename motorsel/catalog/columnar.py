@@ -14,9 +14,13 @@ path.  Nothing here raises.
 
 from __future__ import annotations
 
+import math
+import operator
+import re
 from typing import TYPE_CHECKING, Any
 
 from motorsel.catalog.cells import MAX_NUMBER_CHARS, NUMBER
+from motorsel.catalog.fields import RANGES
 
 if TYPE_CHECKING:
     from motorsel.catalog.rows import Columns
@@ -39,6 +43,38 @@ def _plain_numbers(texts: list[str]) -> list[float] | None:
         return list(map(float, texts))
     except ValueError:
         return None
+
+
+def _given(texts: list[str], not_given: frozenset[str]) -> tuple[list[str], list[int]]:
+    """``texts`` with each "not given" text replaced by a given one (which changes neither the lengths, the
+    characters, the smallest and largest value nor the zeros :func:`fast_columns` looks at), and where they were.
+    With no text given at all, the texts as they are (which are not plain numbers)."""
+    present = not_given.intersection(texts)
+    if not present:
+        return texts, []
+    missing = sorted(r for text in present for r in found(texts, text))
+    if len(missing) == len(texts):
+        return texts, []
+    stand_in = next(t for t in texts if t not in not_given)
+    given = list(texts)
+    for r in missing:
+        given[r] = stand_in
+    return given, missing
+
+
+def found(values: list[Any], x: Any) -> list[int]:
+    """The positions of ``x`` in ``values``, by ``list.index`` (a column holds none or a few: "not given" texts,
+    Nones, blank cells)."""
+    out: list[int] = []
+    if x not in values:
+        return out
+    r = -1
+    try:
+        while True:
+            r = values.index(x, r + 1)
+            out.append(r)
+    except ValueError:
+        return out
 
 
 def fast_values(cols: Columns, rows: list[list[str]]) -> list[tuple[Any, ...]]:
@@ -69,15 +105,15 @@ def fast_columns(cols: Columns, rows: list[list[str]]) -> list[list[Any] | None]
             out.append(None)
             continue
         texts = list(map(str.strip, table[i]))
-        given = texts if not_given.isdisjoint(texts) else [t for t in texts if t not in not_given]
+        given, missing = _given(texts, not_given)
         numbers = _plain_numbers(given)
         if numbers:
-            si: list[Any] = [x * scale + offset for x in numbers]
+            # x * scale + offset of each, in C (the same products and sums: both operations commute exactly)
+            si: list[Any] = list(map(float(offset).__add__, map(float(scale).__mul__, numbers)))
             low, high = min(si), max(si)
             if (low > lo if lo_open else low >= lo) and high <= hi and not (zero_ng and 0.0 in numbers):
-                if given is not texts:  # a "not given" cell is read by read_row (its value is None)
-                    values = iter(si)
-                    si = [None if t in not_given else next(values) for t in texts]
+                for r in missing:  # a "not given" cell is read by read_row (its value is None)
+                    si[r] = None
                 out.append(si)
                 continue
         column: list[float | None] = []
@@ -91,3 +127,29 @@ def fast_columns(cols: Columns, rows: list[list[str]]) -> list[list[Any] | None]
             column.append(None)
         out.append(column)
     return out
+
+
+#: a price as a plain number of euros, maxon's footnote star allowed (MONEY reads it so: the number, "EUR")
+_PLAIN_EURO = re.compile(r"€([0-9]+(?:\.[0-9]+)?)\*?")
+_GROUP_1 = operator.methodcaller("group", 1)
+
+
+def plain_euros(cols: Columns, entry: tuple[Any, ...], raws: Any) -> list[float] | None:
+    """A money column whose every cell is a plain number of euros (``€114.36``, ``€80.64*``) read a column
+    at a time, when every value is in its range and "0 means not given" does not apply; else None."""
+    name, scale, offset, zero_ng, cmap = entry[1], entry[4], entry[5], entry[9], entry[12]
+    prof = cols.prof
+    if cmap.transform != "money" or cmap.split is not None or prof.thousands or prof.decimal != "." or zero_ng:
+        return None
+    matches = list(map(_PLAIN_EURO.fullmatch, raws))
+    if not matches or None in matches or max(map(len, raws)) > MAX_NUMBER_CHARS or not prof.not_given.isdisjoint(raws):
+        return None
+    numbers = list(map(float, map(_GROUP_1, matches)))
+    si = list(map(float(offset).__add__, map(float(scale).__mul__, numbers)))
+    low, high = min(si), max(si)
+    rng = RANGES.get(name)
+    if not (math.isfinite(low) and math.isfinite(high)) or (
+        rng is not None and not (rng.contains(low) and rng.contains(high))
+    ):
+        return None
+    return si

@@ -10,8 +10,9 @@ gearhead ratio).  A profile this module does not follow exactly (a field given t
 not converted a column at a time) reads every row the per-row way (:meth:`FastPlan.of` is None).
 
 A :class:`FastRecord` holds the row's values in the table's field order, its ``sources`` entries as JSON text
-(the fragments of :class:`motorsel.catalog.provenance.SourcesText`), its derived names, unmapped cells and, for a
-motor, its checks (:func:`motorsel.catalog.checks.check_values`, the function the per-row way runs).  Anything
+(layout 3, the fragments of :class:`motorsel.catalog.layout.FileText`), its derived names, unmapped cells and, for
+a motor, its checks (:func:`motorsel.catalog.checks.check_values`, the function the per-row way runs; in the
+common case only whether one fails, the stored checks being computed again from the values when read).  Anything
 else a :class:`~motorsel.catalog.records.Record` has (``fields``, ``extra``) is read from its cells the per-row
 way when asked for (a stored row to merge with, a caller of ``parse_file``): the same record by construction.
 ``tests/test_import_fast.py`` compares the two ways on every row of the bundled files and damaged copies.
@@ -23,18 +24,19 @@ import math
 from typing import TYPE_CHECKING, Any
 
 from motorsel.catalog.cells import CURRENCY, MAX_NUMBER_CHARS, MONEY, NUMBER, RowError, number_text, text_value
-from motorsel.catalog.checks import check_values, plain_checks_json
+from motorsel.catalog.checks import check_values, plain_flagged
+from motorsel.catalog.columnar import found, plain_euros
 from motorsel.catalog.derive import RATIO_DISAGREEMENT
 from motorsel.catalog.fields import GEARHEAD_FIELD_NAMES, KEY_LENGTH, MOTOR_FIELD_NAMES, RANGES, TEXT_LENGTH
+from motorsel.catalog.layout import PLAIN_CHECKS, FileText
 from motorsel.catalog.profiles import AUX_FIELDS, normalise_vendor
-from motorsel.catalog.provenance import SourcesText, encode_raw
 from motorsel.catalog.provenance import dumps as _dumps
-from motorsel.catalog.rows import derive_and_check, read_row
+from motorsel.catalog.provenance import encode_raw
+from motorsel.catalog.rows import Columns, derive_and_check, read_row
 from motorsel.catalog.textfile import identifier_problem
 
 if TYPE_CHECKING:
     from motorsel.catalog.records import CheckResult, FieldValue, Record
-    from motorsel.catalog.rows import Columns
 
 _CONSTANT = "constant of the profile"
 #: the notes of the derived values (as motorsel.catalog.derive writes them)
@@ -50,15 +52,25 @@ class FastRecord:
     :class:`~motorsel.catalog.records.Record` to every reader, its fields read from its cells when asked for."""
 
     __slots__ = ("_checks", "_cols", "_full", "_row", "checks_json", "derived", "entries", "extra_json", "flagged",
-                 "key", "line", "names", "part_number", "table", "values", "vendor")  # fmt: skip
+                 "key", "line", "names", "part_number", "table", "text", "values", "vendor")  # fmt: skip
 
-    def __init__(self, cols: Columns, row: list[str], line: int, names: tuple[str, ...]) -> None:
-        self._cols, self._row, self.line, self.names = cols, row, line, names
-        self._full: Record | None = None
-        self.table = "motor" if cols.prof.table == "motor" else "gearhead"
-        self._checks: list[CheckResult] | None = []
-        self.checks_json: str | None = None  # the checks as stored, when written directly
-        self.flagged = False
+    def __init__(
+        self,
+        plan: FastPlan,
+        row: list[str],
+        line: int,
+        values: tuple[Any, ...],
+        key: str | None,
+        entries: str,
+        extra_json: str,
+        derived: tuple[str, list[CheckResult] | None, str | None, bool],
+    ) -> None:
+        self._cols, self._row, self.line, self.names, self.table = plan.cols, row, line, plan.names, plan.table
+        self.values, self.text, self.vendor, self.part_number = values, plan.sources, values[0], values[1]
+        self.key, self.entries, self.extra_json, self._full = key, entries, extra_json, None
+        #: the derived names' JSON, the checks (None: read them the per-row way when asked for), the checks as
+        #: stored when written directly, whether one fails
+        self.derived, self._checks, self.checks_json, self.flagged = derived
 
     def full(self) -> Record:
         """The row read the per-row way (the same record)."""
@@ -93,9 +105,10 @@ class FastPlan:
         prof = cols.prof
         self.names = MOTOR_FIELD_NAMES if prof.table == "motor" else GEARHEAD_FIELD_NAMES
         self.slot = {name: k for k, name in enumerate(self.names)}
-        self.sources = SourcesText(file_name)
+        self.cols, self.table = cols, "motor" if prof.table == "motor" else "gearhead"
+        self.extra = [i for _, i in [*cols.extra, *cols.aux_columns]]
+        self.sources = FileText(self.names, [col for col, _ in [*cols.extra, *cols.aux_columns]])
         self.vendor_memo: dict[str, str | None] = {}
-        self.extra = [(encode_raw(col) + ":", i) for col, i in [*cols.extra, *cols.aux_columns]]
         self.derived_json: dict[tuple[str, ...], str] = {}
         self.vendor_index = cols.index_of(prof.vendor_column) if prof.vendor_column else -1
 
@@ -124,12 +137,17 @@ class FastPlan:
         return self.sources.cache.get(key) or self.sources.fragments(*key)
 
 
-def _entries(frag: tuple[str, str, str], raws: Any, values: list[Any]) -> list[str | None]:
-    """The ``sources`` entry of each cell of a column (None where the value is not given)."""
+def _entries(frag: tuple[str, str, str], raws: Any, values: list[Any]) -> list[str]:
+    """The ``sources`` entry of each cell of a column (``null`` where the value is not given)."""
     before, after, empty = frag
     enc = encode_raw
+    if not before:  # the field's default entry: the raw text alone (an empty one too: enc("") is '""')
+        out = list(map(enc, raws))
+        for r in found(values, None):
+            out[r] = "null"
+        return out
     return [
-        None if v is None else (before + enc(raw) + after if raw else empty)
+        "null" if v is None else (before + enc(raw) + after if raw else empty)
         for raw, v in zip(raws, values, strict=True)
     ]
 
@@ -147,16 +165,18 @@ def fast_records(
         return [None] * n
     prof, width = cols.prof, cols.n
     bad = bytearray(n)  # 1: read the row the per-row way
-    pad = [""] * width
-    for r, row in enumerate(cells):
-        if len(row) != width:
-            bad[r] = 1
-    rows = [row if len(row) == width else pad for row in cells]  # a short or long row is read the per-row way
+    rows = cells
+    if min(map(len, cells)) != width or max(map(len, cells)) != width:  # a short or long row: the per-row way
+        pad = [""] * width
+        for r, row in enumerate(cells):
+            if len(row) != width:
+                bad[r] = 1
+        rows = [row if len(row) == width else pad for row in cells]
     table = list(zip(*rows, strict=True))
     names = plan.names
     nothing: list[Any] = [None] * n
     values: list[list[Any]] = [nothing] * len(names)
-    entries: list[list[str | None] | None] = [None] * len(names)  # per field: each row's sources entry
+    entries: list[list[str] | None] = [None] * len(names)  # per field: each row's sources entry
     aux: dict[str, list[Any]] = {}
 
     def give(name: str, vals: list[Any], raws: Any, unit: str, column: str, note: str = "") -> None:
@@ -171,20 +191,22 @@ def fast_records(
         give("vendor", _vendors(plan, raws, bad), raws, "", cols.vendor_col)
     else:
         give("vendor", [prof.vendor] * n, [""] * n, "", "", _CONSTANT)
-    pn_raws = [cols.fill(cols.part_number, row) for row in rows] if cols.part_number else []
+    pn_raws = _filled(cols.part_number, table, rows) if cols.part_number else []
     give("part_number", _part_numbers(cols, pn_raws, bad), pn_raws, "", cols.pn_col)
     keys: list[str | None] = nothing
     if cols.key:
-        keys = [cols.fill(cols.key, row) for row in rows]
-        for r, key in enumerate(keys):
-            if (not key.isprintable() and identifier_problem(key)) or len(key) > KEY_LENGTH:  # type: ignore[union-attr]
-                bad[r] = 1
+        keys = _filled(cols.key, table, rows)
+        if not all(map(str.isprintable, keys)) or max(map(len, keys)) > KEY_LENGTH:  # type: ignore[arg-type]
+            for r, key in enumerate(keys):
+                if (not key.isprintable() and identifier_problem(key)) or len(key) > KEY_LENGTH:  # type: ignore[union-attr]
+                    bad[r] = 1
     if cols.name_template:
-        texts = [cols.fill(cols.name_template, row) for row in rows]
+        texts = _filled(cols.name_template, table, rows)
         limit = TEXT_LENGTH["name"]
-        for r, text in enumerate(texts):
-            if len(text) > limit:
-                bad[r] = 1
+        if max(map(len, texts)) > limit:
+            for r, text in enumerate(texts):
+                if len(text) > limit:
+                    bad[r] = 1
         give("name", texts, texts, "", "")
     for fname, value in prof.constants:
         give(fname, [value] * n, [""] * n, "", "", _CONSTANT)
@@ -210,32 +232,22 @@ def fast_records(
     for fname in cols.required:
         k = plan.slot.get(fname)
         column_values = values[k] if k is not None else nothing
-        for r, v in enumerate(column_values):
-            if v is None:
-                bad[r] = 1
+        for r in found(column_values, None):
+            bad[r] = 1
     extra = _extra(plan, table, n)
     derived = _derive_motors(plan, values, entries, aux, bad, n) if prof.table == "motor" else None
     if prof.table != "motor":
         _doubtful_ratios(values[plan.slot["ratio"]], aux.get("nominal_ratio"), bad)
     out: list[FastRecord | None] = [None] * n
-    no_derived = _dumps([])
-    given = [e for e in entries if e is not None]
+    no_derived = _dumps([])  # a gearhead's: nothing derived, no checks
+    given = [["null"] * n if e is None else e for e in entries]
     for r, (row_values, row_entries) in enumerate(
         zip(zip(*values, strict=True), zip(*given, strict=True), strict=True)
     ):
         if bad[r]:
             continue
-        rec = FastRecord(cols, cells[r], lines[r], names)
-        rec.values = row_values
-        rec.vendor, rec.part_number = row_values[0], row_values[1]
-        rec.key = keys[r]
-        rec.entries = ",".join(filter(None, row_entries))
-        rec.extra_json = extra[r]
-        if derived is not None:
-            rec.derived, rec._checks, rec.checks_json, rec.flagged = derived[r]
-        else:
-            rec.derived = no_derived
-        out[r] = rec
+        out[r] = FastRecord(plan, cells[r], lines[r], row_values, keys[r], ",".join(row_entries), extra[r],
+                            derived[r] if derived is not None else (no_derived, [], None, False))  # fmt: skip
     return out
 
 
@@ -263,6 +275,11 @@ def _part_numbers(cols: Columns, pn_raws: list[str], bad: bytearray) -> list[str
     """The part number of each row (from its filled template), as the per-row way reads and checks it."""
     prof = cols.prof
     regex, not_given, limit = cols.pn_regex, prof.not_given, TEXT_LENGTH["part_number"]
+    if regex is None:  # the common case, a column at a time: every part number given, printable, short enough
+        stripped = list(map(str.strip, pn_raws))
+        if (all(stripped) and not_given.isdisjoint(stripped) and all(map(str.isprintable, stripped))
+                and max(map(len, stripped)) <= limit):  # fmt: skip
+            return stripped  # type: ignore[return-value]
     out: list[str | None] = []
     for r, pn in enumerate(pn_raws):
         if regex is not None:
@@ -311,6 +328,9 @@ def _numbers(
     prof, memo = cols.prof, cols.memo
     rng = RANGES.get(name)
     money = cmap.transform == "money" and name == "price"
+    plain = plain_euros(cols, entry, raws)
+    if plain is not None:
+        return plain, (["EUR"] * len(plain) if money else None)
     out: list[float | None] = []
     currency: list[str | None] = []
     for r, raw in enumerate(raws):
@@ -349,35 +369,49 @@ def _numbers(
 def _unconverted(not_given: frozenset[str], zero_ng: bool, vals: list[Any], raws: Any, bad: bytearray) -> None:
     """Mark the rows whose cell of a plain number column was not converted: a "not given" text is None, so is
     0 where it means "not given"; anything else (out of range, too long) is an error of the per-row way."""
-    for r, v in enumerate(vals):
-        if v is None:
-            text = raws[r].strip()
-            if text in not_given:
-                continue
-            if zero_ng and len(text) <= MAX_NUMBER_CHARS and NUMBER.match(text) and float(text) == 0.0:
-                continue
-            bad[r] = 1
+    for r in found(vals, None):
+        text = raws[r].strip()
+        if text in not_given:
+            continue
+        if zero_ng and len(text) <= MAX_NUMBER_CHARS and NUMBER.match(text) and float(text) == 0.0:
+            continue
+        bad[r] = 1
 
 
 def _extra(plan: FastPlan, table: list[tuple[str, ...]], n: int) -> list[str]:
-    """Each row's unmapped cells (and the auxiliary columns' text) as JSON, as ``SourcesText.extra`` writes them."""
+    """Each row's unmapped cells (and the auxiliary columns' text) as JSON, as ``FileText.extra`` writes them: a
+    list of the cells, ``null`` for a blank one."""
     enc = encode_raw
     parts = []
-    for key, i in plan.extra:
+    for i in plan.extra:
         cells = table[i]
-        if all(map(str.strip, cells)):  # no blank cell (the common case)
-            parts.append([key + e for e in map(enc, cells)])
-        else:
-            parts.append([key + enc(c) if c.strip() else None for c in cells])
+        out = list(map(enc, cells))
+        stripped = list(map(str.strip, cells))
+        blanks = stripped.count("")
+        if blanks > len(stripped) // 8:  # many blank cells
+            out = [e if t else "null" for e, t in zip(out, stripped, strict=True)]
+        elif blanks:
+            for r in found(stripped, ""):
+                out[r] = "null"
+        parts.append(out)
     if not parts:
-        return ["{}"] * n
-    return ["{" + ",".join(filter(None, row)) + "}" for row in zip(*parts, strict=True)]
+        return ["[]"] * n
+    return ["[" + ",".join(row) + "]" for row in zip(*parts, strict=True)]
+
+
+def _filled(parts: list[tuple[str, int]], table: list[tuple[str, ...]], rows: list[list[str]]) -> list[str]:
+    """:meth:`motorsel.catalog.rows.Columns.fill` of every row, a column at a time for a one-column template."""
+    if len(parts) == 2:
+        (before, i), (after, _) = parts
+        stripped = list(map(str.strip, table[i]))
+        return stripped if not before and not after else [before + text + after for text in stripped]
+    return [Columns.fill(parts, row) for row in rows]
 
 
 def _derive_motors(
     plan: FastPlan,
     values: list[list[Any]],
-    entries: list[list[str | None] | None],
+    entries: list[list[str] | None],
     aux: dict[str, list[Any]],
     bad: bytearray,
     n: int,
@@ -405,10 +439,15 @@ def _derive_motors(
             ("no_load_speed", _NOTE_SPEED),
         )
     }
-    derived_entries: dict[str, list[str | None]] = {}
+    derived_entries: dict[str, list[str]] = {}
     for name in frag:
         given = entries[slot[name]]
-        derived_entries[name] = entries[slot[name]] = [None] * n if given is None else given
+        derived_entries[name] = entries[slot[name]] = ["null"] * n if given is None else given
+    if None not in torque and None not in current and None not in speed:  # nothing to derive in any row
+        flags = list(map(plain_flagged, inertia, speed, torque, t_m, voltage, resistance, k_t))
+        if None not in flags:  # every row's checks made with finite numbers (the common case)
+            text = plan.derived_json.setdefault((), _dumps([]))
+            return [(text, None, PLAIN_CHECKS, f) for f in flags]
     out: list[Any] = [None] * n
     cache = plan.derived_json
     for r in range(n):
@@ -441,9 +480,9 @@ def _derive_motors(
         text = cache.get(key)
         if text is None:
             text = cache[key] = _dumps(sorted(done))
-        plain = None if done else plain_checks_json(inertia[r], speed[r], torque[r], t_m[r], v, res, kt)
-        if plain is not None:
-            out[r] = (text, None, plain[0], plain[1])
+        flagged = None if done else plain_flagged(inertia[r], speed[r], torque[r], t_m[r], v, res, kt)
+        if flagged is not None:  # the checks are computed again from the stored values when read
+            out[r] = (text, None, PLAIN_CHECKS, flagged)
         else:
             checks = check_values(inertia[r], speed[r], speed_derived, torque[r], torque_derived, t_m[r], v, res, kt)
             out[r] = (text, checks, None, any(c.passed is False for c in checks))

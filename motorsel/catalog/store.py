@@ -7,9 +7,11 @@
   the batches written before schema revision 0002) does not count: the file is stored again, so that fields
   the older importer did not read (the winding's thermal time constant) reach the rows.
 * Rows keep the batch id and line that last wrote them, the row key, the names of derived fields, and per
-  field the original text, unit, column, file and line (``sources``, layout of
-  :mod:`motorsel.catalog.provenance`: the file and line once per row; rows written by an older importer hold
-  the older layout, which every reader accepts).
+  field the original text, unit, column, file and line (``sources``).  A streamed file's new rows are written in
+  layout 3 of :mod:`motorsel.catalog.layout` (the text its rows share kept once, in the batch's ``layout``;
+  plain checks computed again from the values when read); an update, and a file parsed in memory, in layout 2
+  of :mod:`motorsel.catalog.provenance` (the file and line once per row); rows written by an older importer
+  hold layout 1.  Every reader reads all three through :mod:`motorsel.catalog.layout`.
 * A second source for the same vendor + part number is merged field by field: a printed value replaces
   anything; a derived value never replaces a printed value from another file; a value the new file does not
   give keeps the old one, unless the old one came from a file of the same name (the datasheet dropped it).
@@ -29,6 +31,7 @@ there).  Compatibility lists are stored by :mod:`motorsel.catalog.store_compat`.
 from __future__ import annotations
 
 import gc
+import operator
 import os
 import time
 from collections.abc import Iterator
@@ -36,8 +39,9 @@ from contextlib import contextmanager
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any, Literal
 
+from motorsel.catalog.layout import FileText, Layouts, stored_checks, stored_extra, stored_sources
 from motorsel.catalog.models import GEARHEAD_VALUE_COLUMNS, MOTOR_VALUE_COLUMNS
-from motorsel.catalog.provenance import SourcesText, compact_sources, expand_sources
+from motorsel.catalog.provenance import SourcesText, compact_sources
 from motorsel.catalog.records import StoreResult
 from motorsel.catalog.seen import SeenTable, WrittenOrSeen, batched
 from motorsel.catalog.store_rows import check_dicts, insert_sql, new_row
@@ -57,6 +61,8 @@ SLEEP_HOOK_ENV = "MOTORSEL_TEST_STORE_SLEEP"
 #: 2 of :mod:`motorsel.catalog.provenance` (file and line once per row); 4 = schema revision 0003 (gearhead input
 #: speeds) with the bundled maxon gearhead pages file and the profiles' [[skip]] rules (raised so that a database
 #: seeded before re-imports its bundled files, the new one among them: a bundled file never imported is not "stale").
+#: (Schema revision 0004, layout 3, did not raise it: a file stored in layout 2 reads exactly as in layout 3, so
+#: storing it again would change nothing any reader sees.)
 IMPORT_FORMAT_VERSION = 4
 
 #: objects allocated between two collections of the youngest generation while a file is stored
@@ -65,6 +71,9 @@ _GC_YOUNG = 100_000
 #: SQLite page cache (KiB) of the database and of the temporary duplicate index while a file is stored (the
 #: default 2 MB cannot hold the indexes of a 200,000-row file: 10 % of its import time went to re-reading pages)
 _SQLITE_CACHE_KIB = 16_384
+
+_IDENT, _FLAGGED = operator.attrgetter("vendor", "part_number"), operator.attrgetter("flagged")
+_FIRST, _SECOND = operator.itemgetter(0), operator.itemgetter(1)
 
 #: Rows parsed, checked against the database and written at a time (memory is bounded by this, not the file).
 CHUNK_ROWS = 500
@@ -190,13 +199,14 @@ def _store_in_transaction(conn: Connection, parsed: RowSource, on_error: Literal
         conn.exec_driver_sql(f"PRAGMA temp.cache_size = -{_SQLITE_CACHE_KIB}")
     batch_id = _insert_batch(conn, parsed)
     result.batch_id = batch_id
+    layout: dict[str, Any] | None = None
     index = SeenTable(conn)
     if parsed.table == "compatibility":
         from motorsel.catalog.store_compat import store_compat
 
         store_compat(conn, parsed, batch_id, result, on_error, index, CHUNK_ROWS)
     else:
-        _store_rows(conn, parsed, batch_id, result, index)
+        layout = _store_rows(conn, parsed, batch_id, result, index)
     index.drop()
     result.n_rows, result.rejected = parsed.n_rows, len(parsed.rejected)
     result.skipped = len(getattr(parsed, "skipped", ()))
@@ -215,6 +225,7 @@ def _store_in_transaction(conn: Connection, parsed: RowSource, on_error: Literal
             n_unchanged=result.unchanged,
             n_pairs=result.pairs,
             summary={"unresolved": result.unresolved[:1000], "flagged": result.flagged, "skipped": result.skipped},
+            layout=layout,
         )
     )
     return result
@@ -329,7 +340,10 @@ def _merged_extra(old: dict[str, Any] | None, sources: dict[str, Any], rec: Reco
     return {**(old["extra"] or {}), **rec.extra}
 
 
-def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: StoreResult, index: SeenTable) -> None:
+def _store_rows(
+    conn: Connection, parsed: RowSource, batch_id: int, result: StoreResult, index: SeenTable
+) -> dict[str, Any] | None:
+    """Store the rows of a motor or gearhead file; returns the batch's layout (None: no row in layout 3)."""
     from sqlalchemy import bindparam, select
 
     from motorsel.catalog.models import Gearhead, Motor
@@ -349,26 +363,35 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
     if is_motor:
         insert_names += ["checks", "flagged"]
     insert = insert_sql(conn, table, insert_names)
-    sources = SourcesText(file_name)
+    sources = row_text(parsed, columns)
+    layouts = Layouts(conn, (batch_id, sources, file_name) if type(sources) is FileText else None)
 
     seen = WrittenOrSeen(index)
     for chunk in parsed.chunks(CHUNK_ROWS):
         # the stored rows of this chunk only, by vendor + part number (the unique index); one this file wrote
         # makes the row a second one of its vendor + part number
         existing: dict[tuple[str, str], dict[str, Any]] = {}
+        idents = list(map(_IDENT, chunk))
         by_vendor: dict[str, list[str]] = {}
-        for rec in chunk:
-            by_vendor.setdefault(rec.vendor, []).append(rec.part_number)
+        if len(vendors := set(map(_FIRST, idents))) == 1:  # one vendor (the common case)
+            by_vendor[vendors.pop()] = list(map(_SECOND, idents))
+        else:
+            for vendor, part in idents:
+                by_vendor.setdefault(vendor, []).append(part)
         for vendor, parts in by_vendor.items():
             for part in batched(parts, 500):
                 sel = select(*selected).where(table.c.vendor == vendor, table.c.part_number.in_(part))
                 for row in conn.execute(sel).mappings():
-                    existing[(row["vendor"], row["part_number"])] = dict(row)
+                    existing[(row["vendor"], row["part_number"])] = _readable(dict(row), layouts, is_motor)
         seen.written({ident: old["line"] for ident, old in existing.items() if old["batch_id"] == batch_id})
         records: list[Record] = parsed.drop_duplicates(chunk, seen)
         inserts: list[tuple] = []
         updates: list[dict[str, Any]] = []
         kept: dict[tuple[str, str], int] = {}
+        if not existing:  # every row new (a file imported the first time): the common case of a large file
+            inserts = [new_row(rec, columns, sources, batch_id, is_motor) for rec in records]
+            result.flagged += sum(map(_FLAGGED, records)) if is_motor else 0
+            records = []
         for rec in records:
             old = existing.get((rec.vendor, rec.part_number))
             if old is None:
@@ -389,6 +412,25 @@ def _store_rows(conn: Connection, parsed: RowSource, batch_id: int, result: Stor
             conn.execute(update, updates)
         result.inserted += len(inserts)
         result.updated += len(updates)
+    return sources.layout() if type(sources) is FileText else None
+
+
+def row_text(parsed: RowSource, columns: tuple[str, ...]) -> SourcesText | FileText:
+    """What writes the new rows: layout 3 of :mod:`motorsel.catalog.layout` for a streamed file, else layout 2."""
+    text = getattr(parsed, "sources_text", None)
+    if type(text) is FileText and text.names == columns:
+        return text
+    return SourcesText(parsed.path.name)
+
+
+def _readable(row: dict[str, Any], layouts: Layouts, is_motor: bool) -> dict[str, Any]:
+    """A stored row with its ``sources`` complete (layout 1), ``extra`` a dict and ``checks`` a list, any layout."""
+    layout, file = layouts(row["batch_id"])
+    row["sources"] = stored_sources(row["sources"], layout, file)
+    row["extra"] = stored_extra(row["extra"], layout)
+    if is_motor:
+        row["checks"] = stored_checks(row["checks"], row, layout)
+    return row
 
 
 def _row_to_store(
@@ -402,7 +444,7 @@ def _row_to_store(
 ) -> dict[str, Any] | None:
     """The row to insert (no ``_id``), to update (``_id`` = the stored row), or None when the stored row is the same."""
     new_values, new_sources = _record_row(rec, columns, file_name)
-    old_sources = expand_sources(old["sources"]) if old is not None else {}
+    old_sources = old["sources"] if old is not None else {}
     if old is None:
         values, sources = new_values, new_sources
         checks, flagged = (check_dicts(rec.checks), rec.flagged) if is_motor else ([], False)
