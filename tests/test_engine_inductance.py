@@ -188,7 +188,7 @@ def test_below_the_solve_share_inductance_changes_the_voltage_by_less_than_0_3_p
 def test_below_the_ratio_share_the_papers_ratio_costs_less_than_1e_4(bundled_catalog):  # noqa: F811
     """The stated bound of ``RATIO_SHARE``: the free gears whose ``L / R`` is just below it keep the paper's ratio;
     the least voltage with ``L`` over a fine scan of ratios is within 1e-4 of the voltage at that ratio."""
-    spec = _spec("pick_and_place.toml", objective="rated")
+    spec = _spec("pick_and_place.toml", objective="rated", kinds=("gear",))
     res = eng.evaluate(spec, bundled_catalog)
     c_all = _params(spec, res, bundled_catalog)
     share = c_all.inductance / (c_all.resistance * spec.move_time)

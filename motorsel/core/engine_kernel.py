@@ -349,6 +349,8 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
                                              move.distance, move, min_time[sel])  # fmt: skip
         min_time[sel] = np.where(ok_l, t_l, min_time[sel])  # (unsolved: the move without L)
     unchecked = np.where(l_solved, unchecked & np.uint32(~INDUCTANCE_NEGLECTED & 0xFFFFFFFF), unchecked)
+    # where the move with L could not be solved (inductive.UNDERDAMPED and the like) the paper's move stands: say so
+    unchecked |= np.where((params.inductance > 0.0) & ~l_solved, np.uint32(INDUCTANCE_NEGLECTED), np.uint32(0))
     out["min_move_time"] = min_time
 
     out["gearhead_rms_torque"] = np.where(params.gearhead, out["gearhead_rms_torque"], 0.0)  # a gearhead's only

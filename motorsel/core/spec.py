@@ -48,7 +48,8 @@ AMBIENT_DERATING = 1 << 17  # only ever an ``unchecked`` bit: the continuous rat
 GEARHEAD_SPEED = 1 << 18  # only ever an ``unchecked`` bit: the gearhead's max input speed is not given (the
 # SPEED check is the lower of the motor's and the gearhead's max speed where given)
 INDUCTANCE = 1 << 19  # only ever an ``unchecked`` bit: the winding inductance is not given
-INDUCTANCE_NEGLECTED = 1 << 20  # only ever an ``unchecked`` bit: L / R above INDUCTANCE_SHARE of the move time
+INDUCTANCE_NEGLECTED = 1 << 20  # only ever an ``unchecked`` bit: L / R above INDUCTANCE_SHARE of the move time (the
+# loaded engine), or above INDUCTANCE_SOLVE_SHARE where the paper engine could not solve the move with L
 NO_SOLUTION = 1 << 21  # the move solver found no accurate solution (an input at the edge of the accepted range)
 GEARHEAD_CONTINUOUS = 1 << 22  # the gearhead's RMS output torque over the cycle above its max continuous torque
 INDUCTANCE_SHARE = 0.05
@@ -92,7 +93,8 @@ REASON_TEXT: dict[int, str] = {
     GEARHEAD_SPEED: "gearhead max input speed (not given)",
     NO_SOLUTION: "the move solver found no accurate move (an extreme input: its numbers overflow)",
     INDUCTANCE: "inductance (not given)",
-    INDUCTANCE_NEGLECTED: "inductance (L/R above 5 % of the move time, neglected: the voltage needed is understated)",
+    INDUCTANCE_NEGLECTED: "inductance (L/R a visible share of the move time, neglected: the voltage needed is "
+    "understated)",
 }
 """Generic label of each reason bit (also used for the ``unchecked`` bits)."""
 
