@@ -16,6 +16,9 @@ import numpy as np
 import pytest
 from selection_helpers import bundled_catalog, bundled_db_url  # noqa: F401
 
+from motorsel.core import engine_kernel as kernel
+from motorsel.core import thermal
+from motorsel.core.candidates import build
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.core.engine import BAD_DATA, FLAGGED, NO_SERIES_RESISTANCE, MoveSpec, evaluate
 from motorsel.selection import _subset
@@ -32,32 +35,44 @@ def _sample(catalog: CatalogArrays, n_pairs: int, seed: int) -> CatalogArrays:
     return CatalogArrays(catalog.motors, _subset(catalog.pairs, keep))
 
 
+def _feasible_on_grid(move: MoveSpec, cat: CatalogArrays, idx: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """Each candidate ``idx`` evaluated at every fixed ``rho`` of ``grid``, in one vectorised pass of the engine's
+    kernel (``engine_kernel._run``: the limits at a fixed ``rho``, what ``evaluate`` does for "rho" series
+    resistance at a fixed winding temperature): ``(grid.size, idx.size)`` feasible."""
+    factor = np.asarray(thermal.resistance_at(1.0, move.winding_temperature), dtype=np.float64)
+    params = build(move, cat, factor).params.take(idx)
+    tiled = params.take(np.tile(np.arange(idx.size), grid.size))
+    obj = kernel._FIT_PSI[move.objective]
+    reasons = kernel._run(tiled, np.repeat(grid, idx.size), move, obj, obj)["reasons"]
+    return (reasons == 0).reshape(grid.size, idx.size)
+
+
 @pytest.mark.parametrize("objective", ["rated", "average", "peak"])
 def test_auto_rho_is_the_smallest_feasible_rho(bundled_catalog, objective: str) -> None:  # noqa: F811
+    """At a fixed winding temperature (the cycle's own would make each grid point a warm iteration of its own; the
+    search for rho is the same), the candidates that need a resistor or find none, against every grid rho."""
     cat = _sample(bundled_catalog, 300, seed=7)
-    move = dataclasses.replace(PICK, objective=objective)
+    move = dataclasses.replace(PICK, objective=objective, winding_temperature=373.15)
     auto = evaluate(move, cat)
     real = (auto.reasons & (BAD_DATA | FLAGGED)) == 0
-    feasible_grid = np.zeros((GRID.size, len(auto)), dtype=bool)
-    for i, rho in enumerate(GRID):
-        r = evaluate(dataclasses.replace(move, series_resistance="rho", series_value=float(rho)), cat)
-        feasible_grid[i] = r.feasible
+    needs = real & (auto.rho > 0)
+    none = real & ((auto.reasons & NO_SERIES_RESISTANCE) != 0)
+    assert needs.sum() >= 20, "the sample should contain candidates that need series resistance"
+    assert none.sum() >= 20
+    idx = np.flatnonzero(needs | none)
+    feasible_grid = _feasible_on_grid(move, cat, idx, GRID)
     any_grid = feasible_grid.any(axis=0)
     first = np.where(any_grid, GRID[np.argmax(feasible_grid, axis=0)], np.inf)
-    needs = real & (auto.rho > 0)
-    assert needs.sum() >= 20, "the sample should contain candidates that need series resistance"
+    rho = auto.rho[idx]
     # "auto" is feasible where the grid is, and never larger than the smallest feasible grid rho
-    assert np.array_equal(auto.feasible[real], any_grid[real] | auto.feasible[real])
-    assert np.all(auto.rho[real & any_grid] <= first[real & any_grid] * (1.0 + 1e-9))
+    assert np.all(auto.feasible[idx][any_grid])
+    assert np.all(rho[any_grid] <= first[any_grid] * (1.0 + 1e-9))
     # ... and within one grid step of it (nothing smaller works)
     step = GRID[2] / GRID[1]
-    inside = real & any_grid & (first > GRID[1])
-    assert np.all(auto.rho[inside] * step >= first[inside] * (1.0 - 1e-9))
+    inside = any_grid & (first > GRID[1])
+    assert np.all(rho[inside] * step >= first[inside] * (1.0 - 1e-9))
     # no rho found: no grid point works either
-    none = real & ((auto.reasons & NO_SERIES_RESISTANCE) != 0)
-    assert not np.any(any_grid[none])
-    # the three candidates of the issue
-    assert np.all(auto.feasible[real & any_grid])
+    assert not np.any(any_grid[none[idx]])
 
 
 def test_auto_rho_is_sized_for_the_margin(bundled_catalog, margin: float = 0.1) -> None:  # noqa: F811

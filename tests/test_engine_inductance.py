@@ -5,7 +5,7 @@ Checked against what the engine does not share:
 * ``solve_ivp`` of the circuit and the shaft (``tests/reference/inductive_ode.py``, written from the equations),
   with the switch instants found here by shooting (``i(T) = w(T) = 0``) at the engine's voltage, every input taken
   from the catalogue's own columns: the move lands at the distance, and the peak current and copper loss are the
-  engine's;
+  engine's (28 moves: worst 1.2e-14, 1.7e-12, 8e-14);
 * a fine scan of the free gear's ratio;
 * the limits at the shortest move and just below it;
 * the two thresholds' stated bounds, measured on the bundled examples.
@@ -101,13 +101,13 @@ def test_the_ranked_moves_with_inductance_land_at_the_distance(bundled_catalog, 
     for j in top:
         c = _inputs(res, bundled_catalog, spec, j)
         s = _shoot(c, float(res.voltage[j]), spec.move_time)
-        assert s.distance == pytest.approx(c["dist"], rel=1e-7)
-        assert s.peak_current == pytest.approx(res.peak_current[j], rel=1e-6)
+        assert s.distance == pytest.approx(c["dist"], rel=1e-9)  # measured 1.2e-14
+        assert s.peak_current == pytest.approx(res.peak_current[j], rel=1e-9)  # 1.7e-12
         # the motor's heat over the cycle: its share 1 / (1 + rho) of the copper loss, over the cycle's time
         cycle = spec.move_time + (spec.dwell or 0.0)
         heat = s.copper_loss / (1.0 + c["rho"]) / cycle
-        assert heat == pytest.approx(res.motor_dissipation_avg[j], rel=1e-6)
-        assert res.input_power_peak[j] == pytest.approx(res.voltage[j] * s.peak_current, rel=1e-6)
+        assert heat == pytest.approx(res.motor_dissipation_avg[j], rel=1e-9)  # 8e-14
+        assert res.input_power_peak[j] == pytest.approx(res.voltage[j] * s.peak_current, rel=1e-9)
 
 
 def test_the_disk_drive_needs_more_voltage_with_inductance_than_without(bundled_catalog):  # noqa: F811
