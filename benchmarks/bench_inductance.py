@@ -10,16 +10,17 @@ nothing, is never run by the tests.
 
     python benchmarks/bench_inductance.py [--repeat 3]
 
-Measured on the 2-core development machine (shared with three other jobs, +-30 %), 2026-12-21, ``taskset -c 0``,
-best of 2, s per evaluate (CPU):
+Measured on the 2-core development machine (shared with other jobs, +-30 %), 2026-12-21, best of 2, s per
+evaluate (CPU), after the shortest move with ``L`` became a Newton step with the paper's slope and secant steps
+(it was 1.82 s for pick_and_place with a bracket and Illinois from the start):
 
 ==================================  ======  ======  ======  =========================================
 example                             with L  L = 0   ratio   solved with L / free ratios chosen again
 ==================================  ======  ======  ======  =========================================
-pick_and_place                      1.82    0.316   5.7x    41957 / 154
-disk_drive_seek                     0.52    0.005   98x     2014 / 718
-direct_drive_table                  0.36    0.007   51x     277 / 0 (direct drive only)
-series_resistance_slow_move         0.77    0.019   41x     101 / 0
+pick_and_place (gearhead, direct)   1.13    0.31    3.7x    ~42000 / 0 (the example ranks buyable parts)
+disk_drive_seek                     0.38    0.006   63x     2014 / 718
+direct_drive_table                  0.38    0.007   57x     277 / 0 (direct drive only)
+series_resistance_slow_move         0.13    0.016   8x      101 / 0
 ==================================  ======  ======  ======  =========================================
 
 The inductive solver runs at about 3.6e4 moves/s (against 1.8e4/s before this change: the root iterations now

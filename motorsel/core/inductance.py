@@ -31,6 +31,7 @@ from motorsel.core.limits import LIMIT_RTOL, Candidates, check, voltage_scale_li
 from motorsel.core.limits import operating_point as paper_point
 from motorsel.core.moves import inductive
 from motorsel.core.numerics import FloatArray
+from motorsel.core.shortest import _log_usage_slope
 from motorsel.core.spec import INDUCTANCE_SOLVE_SHARE as SOLVE_SHARE
 from motorsel.core.spec import MoveSpec
 
@@ -38,6 +39,8 @@ _SCAN = 7  # ratios of the free gear's scan, over ln G0 -+ span (G0: the paper's
 _SPAN_PER_SHARE = 10.0  # span = 10 L / (R T), within [0.05, 1.5]: the optimum moves by at most 1.5 L / (R T)
 _SPAN_MIN, _SPAN_MAX = 0.05, 1.5  # (measured on the bundled examples: ln G by 0.36 at L / (R T) = 0.26)
 _TIME_ITER = 60
+_SECANT = 8  # secant steps of the shortest move before the bracketed route
+_F_TOL = 1e-10  # |ln usage| accepted as at the limit
 
 RATIO_SHARE = 1e-2
 """``L / R`` over the move time above which the free gear's ratio is chosen again with the inductance; below it
@@ -222,24 +225,62 @@ def shortest_time(c: Candidates, ratio: FloatArray, rho: FloatArray, distance: F
     ``ratio`` and ``rho``; and whether it was solved (elsewhere 0).
 
     Each limit's value falls as the move gets slower (as in :mod:`motorsel.core.shortest`; tested on a grid of
-    times), so the answer is the root of the largest ``ln(value / limit)`` in ``ln T``: bracketed from ``guess``
-    (the shortest move without ``L``, which ``L`` shifts by about ``L / R``) by steps that double, then the
-    Illinois method.
+    times), so the answer is the root of ``f``, the largest ``ln(value / limit)``, in ``ln T``.  From ``guess``
+    (the shortest move without ``L``, which ``L`` shifts by about ``L / R``): a Newton step with the paper's
+    slope of ``f`` (:func:`motorsel.core.shortest._log_usage_slope`, closed form), then secant steps; a candidate
+    not converged after :data:`_SECANT` of them (a change of the binding limit in between) is bracketed by steps
+    that double and solved by the Illinois method.  Accepted at ``|f| <= 1e-10`` (the limit checks allow 1e-9).
     """
     n = len(c)
     dist = np.broadcast_to(np.asarray(distance, dtype=np.float64), (n,)).copy()
     good = np.isfinite(guess) & (guess > 0.0)
     x0 = np.log(np.where(good, guess, 1.0))
-    f0, ok = _log_usage(c, ratio, rho, np.exp(x0), dist, move)
+    t0 = np.exp(x0)
+    f0, ok = _log_usage(c, ratio, rho, t0, dist, move)
     good &= ok
-    out = np.where(good & (np.abs(f0) <= 1e-10), np.exp(x0), 0.0)
-    act = np.flatnonzero(good & (np.abs(f0) > 1e-10))
+    out = np.where(good & (np.abs(f0) <= _F_TOL), t0, 0.0)
+    act = np.flatnonzero(good & (np.abs(f0) > _F_TOL))
     if act.size == 0:
         return out, good
-    sub, g, r, d = c.take(act), ratio[act], rho[act], dist[act]
-    up = f0[act] > 0.0  # too fast: the root lies above the guess
-    step = np.maximum(2.0 * c.inductance[act] / (c.resistance[act] * np.exp(x0[act])), 1e-3)
-    x_in, f_in = x0[act].copy(), f0[act].copy()  # the end on the guess's side
+    eta = theory.eta_from_gear(ratio[act], c.inertia[act], move.load_inertia)
+    ome = theory.one_minus_eta_from_gear(ratio[act], c.inertia[act], move.load_inertia)
+    _, slope = _log_usage_slope(c.take(act), eta, ome, ratio[act], rho[act], t0[act], dist[act], move)
+    xa, fa = x0[act], f0[act]
+    xb = xa - np.clip(fa / np.where(slope < 0.0, slope, -1.0), -0.7, 0.7)
+    live = np.arange(act.size)
+    fb, okb = _log_usage(c.take(act), ratio[act], rho[act], np.exp(xb), dist[act], move)
+    for _ in range(_SECANT):
+        done = okb & (np.abs(fb) <= _F_TOL)
+        out[act[live[done]]] = np.exp(xb[done])
+        keep = ~done & okb & np.isfinite(fb)
+        live, xa, fa, xb, fb = live[keep], xa[keep], fa[keep], xb[keep], fb[keep]
+        if live.size == 0:
+            break
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xn = xb - fb * (xb - xa) / (fb - fa)
+        xn = np.where(np.isfinite(xn) & (np.abs(xn - xb) <= 0.7), xn, xb - np.sign(fb) * 0.05)
+        xa, fa = xb, fb
+        idx = act[live]
+        fb, okb = _log_usage(c.take(idx), ratio[idx], rho[idx], np.exp(xn), dist[idx], move)
+        xb = xn
+    rest = act[out[act] == 0.0]  # not converged, or the usage could not be evaluated on the way
+    if rest.size:
+        t_r, ok_r = _bracketed(c.take(rest), ratio[rest], rho[rest], dist[rest], x0[rest], f0[rest], move)
+        out[rest] = t_r
+        good[rest] &= ok_r
+    good &= out > 0.0
+    return out, good
+
+
+def _bracketed(sub: Candidates, g: FloatArray, r: FloatArray, d: FloatArray, x0: FloatArray, f0: FloatArray,
+               move: MoveSpec) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
+    """:func:`shortest_time`'s safe route from ``(ln T0, f(T0))``: steps that double to a bracket, then Illinois.
+    ``(T, solved)``."""
+    act = np.arange(len(sub))
+    c = sub
+    up = f0 > 0.0  # too fast: the root lies above the guess
+    step = np.maximum(2.0 * c.inductance / (c.resistance * np.exp(x0)), 1e-3)
+    x_in, f_in = x0.copy(), f0.copy()  # the end on the guess's side
     x_out, f_out = x_in.copy(), f_in.copy()  # the far end, moved out until the sign changes
     ok_a = np.ones(act.size, dtype=bool)
     for _ in range(_TIME_ITER):
@@ -270,9 +311,7 @@ def shortest_time(c: Candidates, ratio: FloatArray, rho: FloatArray, distance: F
         fl[i] = np.where(feas, np.where(side[i] == 1, 0.5 * fl[i], fl[i]), fm)
         side[i] = np.where(feas, 1, -1)
         fin[i] |= ~oki | (feas & (fm >= -1e-10)) | (x_hi[i] - x_lo[i] <= 1e-12)
-    out[act] = np.where(ok_a, np.exp(x_hi), 0.0)
-    good[act] &= ok_a
-    return out, good
+    return np.where(ok_a, np.exp(x_hi), 0.0), ok_a
 
 
 __all__ = ["RATIO_SHARE", "SOLVE_SHARE", "free_ratio", "operating_point", "ratio_selected", "selected", "shortest_time",
