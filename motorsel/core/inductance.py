@@ -41,6 +41,7 @@ _SPAN_MIN, _SPAN_MAX = 0.05, 1.5  # (measured on the bundled examples: ln G by 0
 _TIME_ITER = 60
 _SECANT = 8  # secant steps of the shortest move before the bracketed route
 _F_TOL = 1e-10  # |ln usage| accepted as at the limit
+_SPAN = 60.0  # the bracket of the shortest move: within e^60 of the guess
 
 RATIO_SHARE = 1e-2
 """``L / R`` over the move time above which the free gear's ratio is chosen again with the inductance; below it
@@ -290,6 +291,11 @@ def _bracketed(sub: Candidates, g: FloatArray, r: FloatArray, d: FloatArray, x0:
         x_in[i], f_in[i] = x_out[i], f_out[i]
         x_out[i] = x_out[i] + np.where(up[i], step[i], -step[i])
         step[i] *= 2.0
+        beyond = np.abs(x_out[i] - x0[i]) > _SPAN  # nothing within e^60 of the guess: not solved
+        ok_a[i[beyond]] = False
+        i = i[~beyond]
+        if i.size == 0:
+            continue
         f_out[i], oki = _log_usage(sub.take(i), g[i], r[i], np.exp(x_out[i]), d[i], move)
         ok_a[i] &= oki
     ok_a &= (f_out > 0.0) != up
@@ -311,7 +317,7 @@ def _bracketed(sub: Candidates, g: FloatArray, r: FloatArray, d: FloatArray, x0:
         fl[i] = np.where(feas, np.where(side[i] == 1, 0.5 * fl[i], fl[i]), fm)
         side[i] = np.where(feas, 1, -1)
         fin[i] |= ~oki | (feas & (fm >= -1e-10)) | (x_hi[i] - x_lo[i] <= 1e-12)
-    return np.where(ok_a, np.exp(x_hi), 0.0), ok_a
+    return np.where(ok_a, np.exp(np.where(ok_a, x_hi, 0.0)), 0.0), ok_a
 
 
 __all__ = ["RATIO_SHARE", "SOLVE_SHARE", "free_ratio", "operating_point", "ratio_selected", "selected", "shortest_time",
