@@ -108,6 +108,12 @@ def rank_command(
         str,
         typer.Option("--plot-kind", help="power: P_m against tau_s; time: minimum move time against average heat."),
     ] = "power",
+    view: Annotated[
+        str,
+        typer.Option("--columns", help="The table's columns: default (datasheet terms) | paper (eta, fit, tau_s, "
+                     "T_m, P_m, psi) | axis (a real axis's load speed, force, load share) | wide (all of them, "
+                     "uncut)."),
+    ] = "default",
 ) -> None:
     """Rank every motor, motor + gearhead and direct-coupled motor of the catalogue for one move.
 
@@ -150,12 +156,16 @@ def _rank(
     export_file: Path | None,
     plot_file: Path | None,
     plot_kind: str,
+    view: str,
 ) -> None:
     from rich.markup import escape
 
     from motorsel import move as mv
+    from motorsel.cli.rank_table import VIEWS
     from motorsel.selection import load_catalog, rank
 
+    if view not in VIEWS:  # before the work, not after
+        raise InputError(f"--columns {view!r}: expected one of {', '.join(VIEWS)}")
     request = mv.load_move(move_file, load=load_options(time, distance, inertia, mass))
     opts: dict[str, Any] = {}
     if top is not None:
@@ -221,40 +231,7 @@ def _rank(
     if as_json:
         print_json(result.to_json_dict())
     else:
-        render(result)
-
-
-# which columns go first when the table does not fit: the paper's and the axis's detail, then the limits' own
-_DROP_ORDER = ("tau_s", "T_m\nms", "eta", "J ratio", "load\nshare", "F peak\nN", "T peak\nN·m", "T load\nmN·m",
-               "fit", "P_m\nW", "not\nchecked", "v peak\nm/s", "ω peak\nrpm", "T min\nms", "I peak\nA")  # fmt: skip
-_WRAP_MIN = {"motor": 16, "coupling": 14, "not\nchecked": 12, "rejected because": 44}
-
-
-def fitting_columns(names: list[str], rows: list[list[str]], width: int) -> list[int]:
-    """The indices of the columns to show so that the table fits ``width`` (each column as wide as its widest
-    cell or header line, the motor, coupling and text columns wrapped to a minimum): the detail columns of
-    :data:`_DROP_ORDER` are left out first, in that order."""
-    import re
-
-    def plain(cell: str) -> str:
-        return re.sub(r"\[/?[a-z ]*\]", "", cell)
-
-    need = []
-    for j, name in enumerate(names):
-        w = max([len(line) for line in name.split("\n")] +
-                [len(line) for r in rows for line in plain(r[j]).split("\n")])  # fmt: skip
-        need.append(min(w, _WRAP_MIN.get(name, w)) if name in _WRAP_MIN else w)
-    keep = list(range(len(names)))
-
-    def total() -> int:
-        return sum(need[j] + 3 for j in keep) + 1
-
-    for name in _DROP_ORDER:
-        if total() <= width:
-            break
-        if name in names:
-            keep.remove(names.index(name))
-    return keep
+        render(result, view)
 
 
 def _split(text: str) -> list[str]:
@@ -266,162 +243,22 @@ def _split(text: str) -> list[str]:
 # --------------------------------------------------------------------------------------------------
 
 
-def render(result: RankResult) -> None:
-    """Print the header (the move and P_l), the ranked table and the footer (counts, reasons)."""
-    from rich.table import Table
+def render(result: RankResult, view: str = "default") -> None:
+    """Print the header (the move and P_l), the ranked table of ``view`` (:mod:`motorsel.cli.rank_table`) with
+    its legend, and the footer (counts, reasons)."""
+    from motorsel.cli.rank_table import render_table
 
     out = console()
     out.print(header_text(result), soft_wrap=True)
     idx = result.indices()
     if len(idx):
-        with_reasons = bool(result.include_infeasible and not result.engine.feasible[idx].all())
-        table = Table(show_header=True, header_style="bold", pad_edge=False, show_lines=with_reasons)
-        cols = columns(result) + ((("rejected because", "left"),) if with_reasons else ())
-        rows = table_rows(result, idx, with_reasons=with_reasons)
-        keep = fitting_columns([c[0] for c in cols], rows, out.width)
-        for j in keep:
-            table.add_column(cols[j][0], justify=cols[j][1], overflow="fold")
-        for row in rows:
-            table.add_row(*(row[j] for j in keep))
-        out.print(table)
-        if len(keep) < len(cols):
-            left = ", ".join(cols[j][0].replace("\n", " ") for j in range(len(cols)) if j not in keep)
-            out.print(f"[dim]{len(cols) - len(keep)} columns left out to fit {out.width} columns ({left}): "
-                      "a wider terminal, COLUMNS, --json or --export show them.[/]", soft_wrap=True)  # fmt: skip
+        render_table(result, idx, view, out)
     elif result.evaluated == 0:
         out.print("[bold]No candidates to evaluate:[/] the catalogue (after the move's filter) is empty.")
     else:
         hint = "" if result.include_infeasible else " Try --include-infeasible to see why."
         out.print(f"[bold]No candidate makes this move within the limits.[/]{hint}")
     out.print(footer_text(result), soft_wrap=True)
-
-
-_RPM = 60.0 / (2.0 * 3.141592653589793)  # rpm per rad/s
-
-_COLUMNS: tuple[tuple[str, str], ...] = (
-    ("#", "right"),
-    ("motor", "left"),
-    ("coupling", "left"),
-    ("ratio\nneeded", "right"),
-    ("eta", "right"),
-    ("fit", "right"),
-    ("tau_s", "right"),
-    ("T_m\nms", "right"),
-    ("P_m\nW", "right"),
-    ("supply\nV", "right"),
-    ("I peak\nA", "right"),
-    ("I rms\n% cont", "right"),
-    ("T min\nms", "right"),
-    ("margin", "right"),
-    ("not\nchecked", "left"),
-)
-
-
-def columns(result: RankResult) -> tuple[tuple[str, str], ...]:
-    """The table's columns: the paper's quantities for an inertial load; the axis's own for a real axis
-    (peak load speed and force, the load torque at the motor, the inertia ratio, the load's share of it)."""
-    ax = result.move.axis
-    if ax is None:
-        return _COLUMNS
-    speed, force = ("v peak\nm/s", "F peak\nN") if ax.linear else ("ω peak\nrpm", "T peak\nN·m")
-    axis = ((speed, "right"), (force, "right"), ("T load\nmN·m", "right"), ("J ratio", "right"),
-            ("load\nshare", "right"))  # fmt: skip
-    return _COLUMNS[:4] + axis + _COLUMNS[9:]
-
-
-# Short labels of the binding limit in the margin column (``binding_limit`` spells it out).
-_BINDING_SHORT = {
-    "supply voltage": "supply",
-    "peak current": "current",
-    "peak speed": "speed",
-    "gearhead peak torque": "gear T",
-    "gearhead RMS torque": "gear rms",
-    "average motor dissipation": "heat",
-    "winding temperature rise": "winding",
-}
-
-# Short labels for the ``unchecked`` bits shown in the table (the footer spells them out).
-_UNCHECKED_SHORT = {
-    "SPEED": "speed",
-    "GEARHEAD_TORQUE": "gear torque",
-    "GEARHEAD_CONTINUOUS": "gear T rms",
-    "THERMAL": "heat",
-    "WINDING": "winding",
-    "GEARHEAD_INERTIA": "J gear=0",
-    "AMBIENT_DERATING": "T amb",
-    "GEARHEAD_SPEED": "gear rpm",
-    "INDUCTANCE": "L",
-    "INDUCTANCE_NEGLECTED": "L/R",
-}
-
-
-def table_rows(result: RankResult, idx: Any, *, with_reasons: bool = False) -> list[list[str]]:
-    """The table cells (human units: ms, W, V, A) for candidates ``idx`` (engine indices)."""
-    import math
-
-    from rich.markup import escape as e
-
-    cols = result.columns(idx)
-    unchecked = result.engine.unchecked[idx]
-    grouped = not result.request.expand
-    rows = []
-    for i in range(len(idx)):
-        c = {k: v[i] for k, v in cols.items()}
-        motor = f"{e(c['vendor'])} {e(c['part_number'])}"
-        if _short(c["name"]):
-            motor += f"\n[dim]{e(_short(c['name']))}[/]"
-        if c["coupling"] == "gear":
-            coupling = f"ideal gear {_g(c['gear_ratio'])}:1"
-        elif c["coupling"] == "gearhead":
-            gh = f"{e(c['gearhead_vendor'])} {e(c['gearhead_part_number'])}"
-            coupling = f"{gh}\n[dim]{e(c['gearhead_kind'] or 'gearhead')}[/] {_g(c['gear_ratio'])}:1"
-        else:
-            coupling = "direct"
-        if c["rho"] > 0:
-            coupling += f"\n+ {_g(c['series_resistance'])} Ω (rho {_g(c['rho'])})"
-        if grouped and c["feasible"] and c["more_couplings"]:
-            coupling += f"\n[dim]+{c['more_couplings']} more[/]"
-        place = c["motor_rank"] if grouped else c["rank"]
-        rank = str(place) if c["feasible"] and place is not None else "[red]✗[/]"
-        pct = 100 * c["margin"] if not c["feasible"] else max(100 * c["margin"], 0.0)
-        margin = f"{pct:.2g}%" if 0 < abs(pct) < 1 else f"{pct + 0.0:.0f}%"  # never "-0%"
-        if c["binding_limit"]:
-            margin += f"\n{_BINDING_SHORT.get(c['binding_limit'], c['binding_limit'])}"
-        needed = f"{_g(c['required_ratio'])}:1" if math.isfinite(c["required_ratio"]) else "–"
-        if result.move.axis is None:
-            middle = [f"{c['eta']:.3f}", f"{c['fit']:.3g}", _g(c["tau_s"]), _g(1e3 * c["T_m"]), _g(c["P_m"])]
-        else:
-            linear = result.move.axis.linear
-            middle = [
-                _g(c["peak_linear_speed"] * (1.0 if linear else _RPM)),
-                _g(c["peak_force"]),
-                _g(1e3 * c["load_torque"]),
-                _g(c["inertia_ratio"]),
-                f"{100 * c['load_share']:.0f}%",
-            ]
-        row = [
-            rank,
-            motor,
-            coupling,
-            needed,
-            *middle,
-            _g(c["voltage"]),
-            _g(c["peak_current"]),
-            f"{100 * c['continuous_torque_utilisation']:.0f}" if c["continuous_current"] > 0 else "–",
-            _g(1e3 * c["min_move_time"]),
-            margin if c["feasible"] else f"[red]{margin}[/]",
-            f"[yellow]{', '.join(_unchecked_labels(int(unchecked[i])))}[/]",
-        ]
-        if with_reasons:
-            row.append("[red]" + e("\n".join(c["reasons"])) + "[/]")
-        rows.append(row)
-    return rows
-
-
-def _unchecked_labels(bits: int) -> list[str]:
-    from motorsel.core import engine
-
-    return [label for name, label in _UNCHECKED_SHORT.items() if bits & getattr(engine, name)]
 
 
 def header_text(result: RankResult) -> str:
@@ -535,11 +372,6 @@ def footer_text(result: RankResult) -> str:
     if left:
         lines.append("Left out by \\[filter]: " + ", ".join(f"{n} {k}" for k, n in left.items()) + ".")
     return "\n".join(lines)
-
-
-def _short(name: str, limit: int = 40) -> str:
-    name = " ".join(str(name).split())
-    return name if len(name) <= limit else name[: limit - 1] + "…"
 
 
 def _g(x: float | None) -> str:
