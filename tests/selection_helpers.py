@@ -210,3 +210,22 @@ def bundled_catalog(bundled_db_url: str) -> CatalogArrays:
     from motorsel.selection import load_catalog
 
     return load_catalog(bundled_db_url)
+
+
+def table_block(output: str) -> tuple[list[str], list[list[str]]]:
+    """The ranked table in ``motorsel rank``'s output: its two header lines and its rows, each the list of its
+    lines (a row starts where the ``#`` column holds a place or ``✗``; blank separator lines are dropped)."""
+    lines = output.splitlines()
+    rule = next(i for i, ln in enumerate(lines) if ln and set(ln) == {"─"})
+    end = next(i for i in range(rule + 1, len(lines)) if lines[i].startswith("ranked by"))
+    header = lines[rule - 2 : rule]
+    motor = header[1].index("motor")
+    rows: list[list[str]] = []
+    for ln in lines[rule + 1 : end]:
+        if not ln.strip():
+            continue
+        if ln[:motor].strip():
+            rows.append([ln])
+        else:
+            rows[-1].append(ln)
+    return header, rows

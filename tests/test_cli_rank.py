@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -12,7 +13,7 @@ from pathlib import Path
 
 import openpyxl
 import pytest
-from selection_helpers import ISSUE_KEYS, MOVE_TOML, bundled_db_url, small_catalog  # noqa: F401
+from selection_helpers import ISSUE_KEYS, MOVE_TOML, bundled_db_url, small_catalog, table_block  # noqa: F401
 from typer.testing import CliRunner
 
 from motorsel.cli import app
@@ -50,7 +51,8 @@ def test_table(runner: CliRunner, small: None, move_file: Path) -> None:
     assert "Couplings ranked: ideal gear (free in 1..300), gearhead, direct; " in out  # MOVE_TOML asks for gear
     assert ("supply ≤ 48 V; peak current ≤ 10 A; margin ≥ 10% on every checked limit, fully checked candidates first; "
             "objective rated.") in out  # fmt: skip
-    assert "maxon 110045" in out and "ideal gear 33.6:1" in out
+    _, rows = table_block(out)
+    assert re.match(r" ?1 maxon 110045 +ideal gear +33\.6 ", rows[0][0])  # the ratio in its own column
     assert ("12 candidates evaluated (gear 4, gearhead 4, direct 4); 1 feasible; 1 motor ranked; 1 shown (--top 15; "
             "0 = all), a ranked motor's best coupling per row (--expand: every coupling).") in out  # fmt: skip
     assert "Rejected: peak current above the drive limit: 10;" in out
@@ -145,17 +147,16 @@ def test_unchecked_limits_are_shown_in_the_table(
     monkeypatch.setattr(sel, "load_catalog", lambda db=None, progress=False: holed)
     res = _invoke(runner, "rank", str(move_file), "--top", "0", "--include-infeasible")
     assert res.exit_code == 0, res.output
-    # first line of each table row: its cells; the "not checked" column found from the header
-    header = [ln for ln in res.output.splitlines() if ln.startswith("┃")][-1]
-    col = [c.strip() for c in header.split("┃")].index("checked")
-    rows = [[c.strip() for c in ln.split("│")] for ln in res.output.splitlines() if ln.startswith("│")]
-    heads = [r for r in rows if r[2].startswith(("maxon ", "=HYPERLINK"))]
+    # first line of each table row: motor, coupling and the "not checked" column, found from the header
+    header, rows = table_block(res.output)
+    motor, coupling, col, reasons = (header[1].index(h) for h in ("motor", "coupling", "checked", "rejected"))
+    heads = [(r[0][motor:coupling].strip(), r[0][coupling:].split("  ")[0], r[0][col:reasons].strip()) for r in rows]
     assert len(heads) == 12
-    marked = {(r[2], r[3]): r[col] for r in heads if r[col]}
+    marked = {(m, c): u for m, c, u in heads if u}
     assert marked == {
-        ("maxon 110045", "ideal gear 33.6:1"): "speed",
+        ("maxon 110045", "ideal gear"): "speed",
         ("maxon 110045", "direct"): "speed",
-        ("maxon 148867", "maxon 203113"): "J gear=0",
+        ("maxon 148867", "203113"): "J gear=0",
     }
     text = " ".join(res.output.split())
     assert (
@@ -314,14 +315,15 @@ def test_json_carries_margin_and_unchecked_of_every_candidate(runner: CliRunner,
 @pytest.mark.parametrize("width", [80, 100, 120])
 def test_table_fits_the_terminal_width(runner: CliRunner, small: None, move_file: Path, width: int) -> None:
     """Issue 11: the table fits COLUMNS, leaving out the detail columns first and saying which."""
-    res = runner.invoke(app, ["rank", str(move_file), "--top", "0", "--include-infeasible"],
-                        env={"COLUMNS": str(width)}, catch_exceptions=False)  # fmt: skip
+    res = runner.invoke(app, ["rank", str(move_file), "--top", "0"], env={"COLUMNS": str(width)},
+                        catch_exceptions=False)  # fmt: skip
     assert res.exit_code == 0, res.output
-    table = [ln for ln in res.stdout.splitlines() if ln[:1] in "┏┃┡│└"]
-    assert table and max(len(ln) for ln in table) <= width
+    header, rows = table_block(res.stdout)
+    assert rows and max(len(ln) for r in rows for ln in header + r) <= width
+    assert max(len(r) for r in rows) <= 2
     for head in ("supply", "margin", "motor", "coupling"):
-        assert head in res.stdout
-    if "left out" in res.stdout:
-        assert f"to fit {width} columns" in res.stdout
+        assert head in header[0] + header[1]
+    if "Left out" in res.stdout:
+        assert f"Left out to fit {width} columns" in res.stdout
     wide = runner.invoke(app, ["rank", str(move_file), "--top", "0"], catch_exceptions=False)  # piped: 180
-    assert "left out" not in wide.stdout and "tau_s" in wide.stdout
+    assert "Left out" not in wide.stdout and "tau_s" not in wide.stdout and "T_out" in wide.stdout

@@ -8,7 +8,7 @@ import re
 from pathlib import Path
 
 import pytest
-from selection_helpers import MOVE_TOML, small_catalog
+from selection_helpers import MOVE_TOML, small_catalog, table_block
 from typer.testing import CliRunner
 
 from motorsel.cli import app
@@ -165,17 +165,16 @@ def test_table_shows_the_group_count_the_ratio_needed_and_the_binding_limit(tmp_
     res = _cli(tmp_path, BUYABLE, "--margin", "0")
     assert res.exit_code == 0, res.output
     out = res.output
-    header = [ln for ln in out.splitlines() if ln.startswith("┃")]
-    assert "ratio" in header[0] and "needed" in header[1] and "margin" in header[1]
-    lines = out.splitlines()
-    row = next(i for i, ln in enumerate(lines) if "maxon 148867" in ln)
-    assert re.match(r"│\s*2 │ maxon 148867 +│ direct +│ +1:1 │", lines[row])  # the motor's place
-    assert "+1 more" in lines[row + 1]  # its gearhead 203113, behind the direct coupling
-    assert re.search(r"│ +78% │", lines[row]) and re.search(r"│ +current │", lines[row + 1])  # margin, binding limit
-    ideal = _rank(SLOW).rows[0]  # 110045's ideal gear (ranked when asked for)
-    first = next(i for i, ln in enumerate(lines) if "maxon 110045" in ln)
-    assert re.match(rf"│\s*1 │ maxon 110045 +│ direct +│ +{ideal['gear_ratio']:.3g}:1 │", lines[first])
-    assert re.search(r"│ +1% │", lines[first]) and re.search(r"│ +supply │", lines[first + 1])
+    header, rows = table_block(out)
+    assert header[0].split() == ["ratio", "P_m", "T_out", "speed", "supply", "current", "heat", "J", "mass", "not"]
+    row = next(r for r in rows if "maxon 148867" in r[0])
+    assert re.match(r"2 maxon 148867 +direct +1\.00 ", row[0])  # the motor's place
+    assert re.match(r" +RE 40 Ø40 mm +\+1 more +\(1\.00\) ", row[1])  # its gearhead 203113, behind the direct coupling
+    assert re.search(r" 78% ", row[0]) and re.search(r" current ", row[1])  # margin, binding limit
+    first = rows[0]
+    needed = _rank(SLOW).rows[0]["gear_ratio"]  # 110045's ideal gear (ranked when asked for)
+    assert re.match(r"1 maxon 110045 +direct +1\.00 ", first[0]) and f"({needed:#.3g})" in first[1]
+    assert re.search(r" 1% ", first[0]) and re.search(r" supply ", first[1])
     assert ("Couplings ranked: gearhead, direct; ratio needed: each motor's ideal gear (free in 1..300); supply ≤ "
             "48 V; peak current ≤ 10 A; margin ≥ 0% on every checked limit, fully checked candidates first; objective "
             "rated.") in out  # fmt: skip

@@ -11,7 +11,6 @@ lines; numbers carry three significant digits.  Only the light standard library 
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -77,7 +76,7 @@ UNCHECKED_SHORT = {
     "GEARHEAD_CONTINUOUS": "gear rms",
     "THERMAL": "heat",
     "WINDING": "winding",
-    "GEARHEAD_INERTIA": "J gear",
+    "GEARHEAD_INERTIA": "J gear=0",
     "AMBIENT_DERATING": "T amb",
     "GEARHEAD_SPEED": "gear rpm",
     "INDUCTANCE": "L",
@@ -86,9 +85,13 @@ UNCHECKED_SHORT = {
 
 
 def _esc(text: object) -> str:
+    """Catalogue text for a cell: control characters shown escaped (as the console would, so that the widths
+    count what is printed), on one line, rich markup shown as written."""
     from rich.markup import escape
 
-    return escape(" ".join(str(text).split()))
+    from motorsel.safetext import visible
+
+    return escape(" ".join(visible(str(text), layout=False).split()))
 
 
 def short_name(name: str) -> str:
@@ -296,7 +299,9 @@ def cells(result: RankResult, idx: Any, cols: list[Column]) -> tuple[list[list[s
 
 
 def _plain(cell: str) -> str:
-    return re.sub(r"\[/?[a-z ]*\]", "", cell)
+    from rich.text import Text
+
+    return Text.from_markup(cell).plain
 
 
 def widths(cols: list[Column], rows: list[list[str]]) -> list[int]:
