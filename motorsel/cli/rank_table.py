@@ -244,6 +244,11 @@ _VIEW_COLUMNS: dict[str, tuple[str, ...]] = {
 _DROP_ORDER = ("psi_iav", "psi_ir", "psi_io", "psi_m", "T_m", "eta", "load share", "T load", "mass", "price", "J ratio",
                "speed", "torque", "heat", "LOAD_FORCE", "LOAD_SPEED", "fit", "tau_s", "time", "not checked",
                "current")
+# A view's own columns, the last it leaves out.
+_VIEW_OWN: dict[str, tuple[str, ...]] = {
+    "paper": ("eta", "fit", "tau_s", "T_m", "psi_m"),
+    "axis": ("v peak", "ω peak", "F peak", "T peak", "T load", "load share", "J ratio"),
+}
 _EMPTY = {"–", "", "[yellow][/]"}
 # fmt: on
 
@@ -283,7 +288,8 @@ def cells(result: RankResult, idx: Any, cols: list[Column]) -> tuple[list[list[s
 
     data = result.columns(idx)
     grouped = not result.request.expand
-    currencies = {c for c, p in zip(data["price_currency"], data["price"], strict=True) if p is not None}
+    currencies = {c for c, p in zip(data["price_currency"], data["price"], strict=True)
+                  if p is not None and math.isfinite(p)}  # fmt: skip
     one = len(currencies) <= 1 and None not in currencies
     unchecked = result.engine.unchecked[idx]
     rows = []
@@ -322,9 +328,10 @@ def widths(cols: list[Column], rows: list[list[str]]) -> list[int]:
     return out
 
 
-def fit(cols: list[Column], rows: list[list[str]], width: int) -> list[int]:
+def fit(cols: list[Column], rows: list[list[str]], width: int, last: tuple[str, ...] = ()) -> list[int]:
     """The indices of the columns to show so that the table fits ``width`` (columns one space apart): the
-    columns with nothing in them first, then those of :data:`_DROP_ORDER` in order."""
+    columns with nothing in them first, then those of :data:`_DROP_ORDER` in order, the ``last`` ones (a
+    view's own) after the others."""
     need = widths(cols, rows)
     keep = list(range(len(cols)))
 
@@ -332,7 +339,8 @@ def fit(cols: list[Column], rows: list[list[str]], width: int) -> list[int]:
         return sum(need[j] for j in keep) + len(keep) - 1
 
     empty = [j for j in keep if cols[j].id in _DROP_ORDER and all(r[j] in _EMPTY for r in rows)]
-    order = empty + [j for name in _DROP_ORDER for j in keep if cols[j].id == name and j not in empty]
+    drop = sorted(_DROP_ORDER, key=lambda name: name in last)  # stable: the view's own columns go last
+    order = empty + [j for name in drop for j in keep if cols[j].id == name and j not in empty]
     for j in order:
         if total() <= width:
             break
@@ -366,12 +374,12 @@ def render_table(result: RankResult, idx: Any, view: str, out: Any) -> None:
     cols = view_columns(result, view) + ([COLUMNS["rejected because"]] if with_reasons else [])
     rows, currency = cells(result, idx, cols)
     need = widths(cols, rows)
-    keep = list(range(len(cols))) if view == "wide" else fit(cols, rows, out.width)
+    keep = list(range(len(cols))) if view == "wide" else fit(cols, rows, out.width, _VIEW_OWN.get(view, ()))
     table = Table(box=box.SIMPLE_HEAD, padding=(0, 0), show_edge=False, pad_edge=False, header_style="bold",
                   show_lines=with_reasons)  # fmt: skip
     for j in keep:
         col = cols[j]
-        header = col.header + (f"\n{currency}" if col.id == "price" and currency else "")
+        header = col.header + (f"\n{currency}" if col.id == "price" else "")  # name, then unit, as the others
         wrap = col.id == "rejected because"
         table.add_column(header, justify=col.justify, no_wrap=not wrap, overflow="fold" if wrap else "ellipsis",
                          width=None if wrap else need[j])  # fmt: skip
