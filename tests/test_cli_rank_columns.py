@@ -169,3 +169,16 @@ def test_columns_axis_keeps_the_axis_quantities(bundled_catalog: CatalogArrays) 
     assert header[0].split()[:10] == ["ratio", "P_m", "v", "peak", "F", "peak", "T", "load", "J", "load"]
     assert header[1].split()[:10] == ["#", "motor", "coupling", "(need)", "W", "m/s", "N", "mN·m", "ratio", "share"]
     assert max(len(r) for r in rows) <= 2 and "v peak: peak load speed" in text
+
+
+def test_docs_name_every_column_the_table_can_show() -> None:
+    import re
+
+    from motorsel.cli.rank_table import COLUMNS
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "output.md").read_text(encoding="utf-8")
+    part = text[text.index("## The table") :]
+    part = part[: part.index("\n## ", 1)]
+    names = [re.split(r": | = ", c.legend)[0] for c in COLUMNS.values() if c.legend]
+    assert len(names) > 20
+    assert [n for n in names if f"`{n}`" not in part] == []
