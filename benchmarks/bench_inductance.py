@@ -2,8 +2,8 @@
 
 Baseline: the same ``engine.evaluate`` with the inductance neglected (``candidates.INDUCTANCE_SOLVE_SHARE`` set
 to infinity for the run: no candidate is solved with ``L``).  With ``L``: the default (every candidate whose
-``L / R`` exceeds 0.1 % of the move time).  The voltage-drive examples without a mechanism; also the count of
-candidates solved with ``L`` and of free gears whose ratio is chosen again.
+``L / R`` exceeds 0.1 % of the move time or of the motor's ``T_m``).  The voltage-drive examples without a
+mechanism; also the count of candidates solved with ``L`` and of free gears whose ratio is chosen again.
 
 CPU time (``time.process_time``), best of ``--repeat``; run it with ``taskset -c 0``.  Prints figures, asserts
 nothing, is never run by the tests.
@@ -17,10 +17,10 @@ evaluate (CPU), after the shortest move with ``L`` became a Newton step with the
 ==================================  ======  ======  ======  =========================================
 example                             with L  L = 0   ratio   solved with L / free ratios chosen again
 ==================================  ======  ======  ======  =========================================
-pick_and_place (gearhead, direct)   1.13    0.31    3.7x    ~42000 / 0 (the example ranks buyable parts)
-disk_drive_seek                     0.38    0.006   63x     2014 / 718
-direct_drive_table                  0.38    0.007   57x     277 / 0 (direct drive only)
-series_resistance_slow_move         0.13    0.016   8x      101 / 0
+pick_and_place (gearhead, direct)   1.47    0.33    4.4x    83110 / 0 (the example ranks buyable parts)
+disk_drive_seek                     0.39    0.006   65x     2014 / 1007
+direct_drive_table                  0.41    0.007   55x     980 / 0 (direct drive only)
+series_resistance_slow_move         0.18    0.018   10x     980 / 0
 ==================================  ======  ======  ======  =========================================
 
 The inductive solver runs at about 3.6e4 moves/s (against 1.8e4/s before this change: the root iterations now
@@ -65,7 +65,7 @@ def main() -> None:
         for name in EXAMPLES:
             spec = mv.load_move(REPO / "data" / "examples" / f"{name}.toml").spec
             c = build(spec, cat).params
-            n_l, n_g = inductance.selected(c).size, inductance.ratio_selected(c, spec).size
+            n_l, n_g = inductance.selected(c).size, inductance.ratio_selected(c, spec, spec.objective).size
             t_l = _best(lambda s=spec: engine.evaluate(s, cat), args.repeat)
             candidates.INDUCTANCE_SOLVE_SHARE = float("inf")
             try:

@@ -162,27 +162,26 @@ def test_the_shortest_move_with_inductance_is_at_its_binding_limit(bundled_catal
     assert np.all(np.diff(np.array(usage), axis=0) < 1e-12)
 
 
-@pytest.mark.parametrize("example", ["pick_and_place.toml", "disk_drive_seek.toml", "direct_drive_table.toml"])
-def test_below_the_solve_share_inductance_changes_the_voltage_by_less_than_0_3_percent(bundled_catalog, example):  # noqa: F811
-    """The stated bound of ``INDUCTANCE_SOLVE_SHARE``: measured on every candidate of the example whose ``L / R`` is
-    just below it (their moves are not solved with ``L``)."""
+@pytest.mark.parametrize("example", ["pick_and_place.toml", "disk_drive_seek.toml", "direct_drive_table.toml",
+                                     "series_resistance_slow_move.toml"])  # fmt: skip
+def test_where_the_move_is_not_solved_with_inductance_its_numbers_hold(bundled_catalog, example):  # noqa: F811
+    """The stated bound of ``INDUCTANCE_SOLVE_SHARE`` (``L / R`` over the shorter of the move time and the motor's
+    mechanical time constant): every candidate of the example with ``L`` that the engine does not solve with it,
+    solved with it here at the engine's ratio and resistance: the voltage the engine reports is at most 0.3 % low,
+    its peak current at most 1 % high (measured: 0.25 %, 0.6 %)."""
     spec = _spec(example)
     res = eng.evaluate(spec, bundled_catalog)
-    built = build(spec, bundled_catalog)
-    m = bundled_catalog.motors
-    ind = np.asarray(m.terminal_inductance)[built.motor_index]
-    share = ind / (built.params.resistance * spec.move_time)
-    near = np.flatnonzero(built.valid & np.isfinite(share) & (share > 0.3 * inductance.SOLVE_SHARE)
-                          & (share <= inductance.SOLVE_SHARE) & (res.gear_ratio > 0))  # fmt: skip
-    assert near.size > 10
-    assert np.all(built.params.inductance[near] == 0.0)  # not solved with L
-    c = dataclasses.replace(built.params.take(near), inductance=ind[near])
-    sol = inductance.solve(c, res.gear_ratio[near], res.rho[near], spec.move_time, spec.distance, spec)
+    built = build(spec, bundled_catalog, eng.resistance_factor(res, bundled_catalog))
+    ind = np.asarray(bundled_catalog.motors.terminal_inductance)[built.motor_index]
+    left = np.flatnonzero(built.valid & np.isfinite(ind) & (ind > 0.0) & (built.params.inductance == 0.0)
+                          & (res.gear_ratio > 0))  # fmt: skip
+    assert left.size > 10
+    c = dataclasses.replace(built.params.take(left), inductance=ind[left])
+    sol = inductance.solve(c, res.gear_ratio[left], res.rho[left], spec.move_time, spec.distance, spec)
     ok = sol.feasible
     assert ok.mean() > 0.9
-    rise = sol.k[ok] / sol.k_neglected[ok] - 1.0
-    assert np.max(rise) < 3e-3
-    assert np.max(rise / share[near][ok]) < 2.9  # k = k_0 (1 + C L / (R T)), C <= 2.8 on the catalogue
+    assert np.max(sol.voltage[ok] / res.voltage[left][ok]) < 1.003
+    assert np.min(sol.peak_current[ok] / res.peak_current[left][ok]) > 0.99
 
 
 def test_below_the_ratio_share_the_papers_ratio_costs_less_than_1e_4(bundled_catalog):  # noqa: F811

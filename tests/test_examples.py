@@ -101,19 +101,19 @@ def test_series_resistance_pays(bundled_catalog: CatalogArrays) -> None:  # noqa
     auto = rank(EXAMPLES / "series_resistance_slow_move.toml", bundled_catalog)
     none = rank(EXAMPLES / "series_resistance_slow_move.toml", bundled_catalog, series_resistance="none")
     best_auto, best_none = auto.rows[0], none.rows[0]
-    assert auto.request.margin == 0.0  # the file asks for none: "auto" meets the limit exactly
+    assert auto.request.margin == 0.0  # the file asks for none: motors that need all their nominal voltage
     assert best_auto["rho"] > 0.5
     assert best_none["rho"] == 0.0
     assert best_auto["P_m"] < 0.9 * best_none["P_m"]  # a smaller motor makes the move
     assert auto.feasible > none.feasible
     assert all(x["tau_s"] > 50 for x in auto.rows[:2])
     assert best_none["part_number"].startswith("DCX14L") and 2.5 < best_none["required_ratio"] < 3.5
-    # at the default margin every candidate that needs a resistor is rejected, naming the supply voltage
-    tight = rank(EXAMPLES / "series_resistance_slow_move.toml", bundled_catalog, margin=0.1, include_infeasible=True,
-                 top=0)  # fmt: skip
-    assert all(x["rho"] == 0.0 for x in tight.rows if x["feasible"])
-    needed = [x for x in tight.candidates if x["reasons"] and x["rho"] > 0 and x["reasons"][0].startswith("margin")]
-    assert needed and all(" < 10% on supply voltage " in x["reasons"][0] for x in needed)
+    # at the default margin "auto" sizes each resistor for it: every feasible candidate on a resistor keeps 10 % on
+    # every limit, and the DCX 16 S, which need all their nominal voltage on the best resistor, are not among them
+    tight = rank(EXAMPLES / "series_resistance_slow_move.toml", bundled_catalog, margin=0.1, top=0)
+    sized = [x for x in tight.candidates if x["feasible"] and x["rho"] > 0]
+    assert len(sized) >= 10 and all(x["margin"] >= 0.1 - 1e-9 for x in sized)
+    assert not any(x["part_number"].startswith("DCX16S") for x in sized)
 
 
 def test_direct_drive_table(bundled_catalog: CatalogArrays) -> None:  # noqa: F811

@@ -91,7 +91,10 @@ def test_move_curves_end_at_target_at_rest(explained, request_, kind) -> None:
 
 @pytest.mark.parametrize("kind", list(COUPLINGS))
 def test_move_curves_match_ode_integration(explained, catalog, request_, kind) -> None:
-    """Integrate J dw/dt = k_t (u - k_e w) / (R_m (1 + rho)) with u = +U then -U; w is the motor speed."""
+    """Integrate the motor from its equations: ``J dw/dt = k_t i`` with ``i = (u - k_e w) / (R_m (1 + rho))``,
+    ``u = +U`` then ``-U`` (the paper's move); where the engine solved the move with the winding inductance (the RE 40's
+    ``L / R`` is 0.46 % of this 60 ms move) also ``L di/dt = u - R i - k_e w`` and ``u = +U`` again from the second
+    switch.  ``w`` is the motor speed."""
     ex = explained[kind]
     c = ex.candidate
     m = catalog.motors
@@ -104,26 +107,53 @@ def test_move_curves_match_ode_integration(explained, catalog, request_, kind) -
     r_tot = rm * (1.0 + c["rho"])
     u0 = c["voltage"]
     t_r = ex.phases["reversal_time"]
+    t_2 = ex.phases.get("second_switch_time")
     ts = request_.spec.move_time
-
-    def rhs(_t, y, u):
-        w = y[1]
-        return [w, kt * (u - ke * w) / r_tot / inertia]
-
+    ind = float(m.terminal_inductance[j])
     mv = ex.curves["move"]
     t = mv["time"]
-    acc = solve_ivp(rhs, (0.0, t_r), [0.0, 0.0], args=(u0,), rtol=1e-12, atol=1e-14, dense_output=True)
-    dec = solve_ivp(rhs, (t_r, ts), acc.y[:, -1], args=(-u0,), rtol=1e-12, atol=1e-14, dense_output=True)
+    if t_2 is None:  # the paper's move (no inductance)
+
+        def rhs(_t, y, u):
+            w = y[1]
+            return [w, kt * (u - ke * w) / r_tot / inertia]
+
+        acc = solve_ivp(rhs, (0.0, t_r), [0.0, 0.0], args=(u0,), rtol=1e-12, atol=1e-14, dense_output=True)
+        dec = solve_ivp(rhs, (t_r, ts), acc.y[:, -1], args=(-u0,), rtol=1e-12, atol=1e-14, dense_output=True)
+        end = dec.y[:, -1]
+        first = ~mv["decelerating"]
+        w_ode = np.where(first, acc.sol(np.minimum(t, t_r))[1], dec.sol(np.maximum(t, t_r))[1])
+        th_ode = np.where(first, acc.sol(np.minimum(t, t_r))[0], dec.sol(np.maximum(t, t_r))[0])
+        i_ode = np.where(first, (u0 - ke * w_ode) / r_tot, (-u0 - ke * w_ode) / r_tot)
+    else:  # with the winding inductance: +U, -U, +U
+
+        def rhs_l(_t, y, u):
+            return [y[1], kt * y[2] / inertia, (u - r_tot * y[2] - ke * y[1]) / ind]
+
+        y, segs = [0.0, 0.0, 0.0], []
+        for u, ta, tb in ((u0, 0.0, t_r), (-u0, t_r, t_2), (u0, t_2, ts)):
+            atol = 1e-15 * np.array([1.0, c["peak_speed"], c["peak_current"]])
+            sol = solve_ivp(rhs_l, (ta, tb), y, args=(u,), method="DOP853", rtol=1e-12, atol=atol, dense_output=True)
+            segs.append((ta, tb, sol))
+            y = sol.y[:, -1]
+        end = y
+        states = np.zeros((3, t.size))
+        for ta, tb, sol in segs:
+            inside = (t >= ta) & (t <= tb)
+            states[:, inside] = sol.sol(t[inside])
+        th_ode, w_ode, i_ode = states
+        assert abs(end[2]) < 1e-6 * c["peak_current"]
     # ends at the target distance, at rest
-    assert _rel(dec.y[0, -1] / g, request_.spec.distance) < 1e-6
-    assert abs(dec.y[1, -1]) < 1e-6 * c["peak_speed"]
-    first = ~mv["decelerating"]
-    w_ode = np.where(first, acc.sol(np.minimum(t, t_r))[1], dec.sol(np.maximum(t, t_r))[1])
-    th_ode = np.where(first, acc.sol(np.minimum(t, t_r))[0], dec.sol(np.maximum(t, t_r))[0])
-    i_ode = np.where(first, (u0 - ke * w_ode) / r_tot, (-u0 - ke * w_ode) / r_tot)
+    assert _rel(end[0] / g, request_.spec.distance) < 1e-6
+    assert abs(end[1]) < 1e-6 * c["peak_speed"]
     assert np.max(np.abs(w_ode - mv["motor_speed"])) < 1e-6 * c["peak_speed"]
     assert np.max(np.abs(th_ode / g - mv["position"])) < 1e-6 * request_.spec.distance
     assert np.max(np.abs(i_ode - mv["current"])) < 1e-6 * c["peak_current"]
+
+
+def test_the_explained_moves_are_the_ones_with_inductance(explained) -> None:
+    """The RE 40's L / R (0.27 ms) is 0.46 % of this move: above the 0.1 % share, its move is solved with L."""
+    assert all(ex.phases["second_switch_time"] is not None for ex in explained.values())
 
 
 # ---- sweeps ----------------------------------------------------------------------------------------------

@@ -94,7 +94,9 @@ def test_a_larger_margin_rejects_more_and_every_survivor_keeps_it() -> None:
     assert all(c["margin"] >= 0.5 for c in r.candidates)
     rejected = _rank(SLOW, top=0, include_infeasible=True, margin=0.5).candidates
     gh = next(c for c in rejected if _key(c) == ("148867", "gearhead", "203113"))
-    assert gh["reasons"] == ["margin 41% < 50% on peak current (5.9 A of 10 A)"]
+    # (the peak current of the move with the winding inductance: no plug jump at the reversal, 8 % below the paper's
+    # 5.9 A though L / R is only 0.14 % of the move: it is a larger share of the motor's T_m)
+    assert gh["reasons"] == ["margin 46% < 50% on peak current (5.41 A of 10 A)"]
 
 
 # ---- buyable first -------------------------------------------------------------------------------------------
@@ -166,7 +168,9 @@ def test_table_shows_the_group_count_the_ratio_needed_and_the_binding_limit(tmp_
     assert res.exit_code == 0, res.output
     out = res.output
     header, rows = table_block(out)
-    assert header[0].split() == ["ratio", "P_m", "T_out", "speed", "supply", "current", "heat", "J", "mass", "not"]
+    # (price: the direct couplings lead, and the small catalogue gives their motors' prices)
+    assert header[0].split() == ["ratio", "P_m", "T_out", "speed", "supply", "current", "heat", "J", "price", "mass",
+                                 "not"]  # fmt: skip
     row = next(r for r in rows if "maxon 148867" in r[0])
     assert re.match(r"2 maxon 148867 +direct +1\.00 ", row[0])  # the motor's place
     assert re.match(r" +RE 40 Ø40 mm +\+1 more +\(1\.00\) ", row[1])  # its gearhead 203113, behind the direct coupling

@@ -154,9 +154,14 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
     with np.errstate(invalid="ignore", divide="ignore"):
         tau_e = ind / r_m
     unchecked |= np.where(np.isfinite(ind), np.uint32(0), np.uint32(INDUCTANCE))
-    # the paper engine solves the move with L where L / R is above INDUCTANCE_SOLVE_SHARE of the move time (and
-    # clears the flag where it did); the loaded engine (servo drive, real axes) does not yet
-    solve_l = np.isfinite(tau_e) & (tau_e > INDUCTANCE_SOLVE_SHARE * move.move_time) & uses_paper_engine(move)
+    # the paper engine solves the move with L where L / R is above INDUCTANCE_SOLVE_SHARE of the move time or of
+    # the motor's own mechanical time constant (rotor + gearhead inertia, the smallest the axis can have: the peak
+    # current after the reversal follows L / R over it), and clears the flag where it did; the loaded engine (servo
+    # drive, real axes) does not yet
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tau_m = (i_rotor + gh_inertia) * n0 / q0  # R J / (k_e k_t): the paper's T_m
+    scale = np.fmin(move.move_time, np.where(np.isfinite(tau_m) & (tau_m > 0.0), tau_m, np.inf))
+    solve_l = np.isfinite(tau_e) & (tau_e > INDUCTANCE_SOLVE_SHARE * scale) & uses_paper_engine(move)
     unchecked |= np.where(np.isfinite(tau_e) & (tau_e > INDUCTANCE_SHARE * move.move_time),
                           np.uint32(INDUCTANCE_NEGLECTED), np.uint32(0))  # fmt: skip
     unchecked |= np.where(torque_known, np.uint32(0), np.uint32(GEARHEAD_TORQUE))

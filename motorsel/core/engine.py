@@ -68,9 +68,9 @@ feasible candidate can carry ``unchecked`` bits, which a caller must show next t
   its own rating and only carries the ``unchecked`` bit.
 
 Winding inductance (:mod:`motorsel.core.inductance`): where the datasheet gives ``L`` and ``L / R`` exceeds 0.1 %
-of the move time, the move above is replaced by the time-optimal move with ``L`` (``+U, -U, +U``) at the same
-ratio and ``rho``: every physical quantity and limit, the free gear's ratio (above 1 %), ``"auto"`` and
-``min_move_time`` are those of the move with ``L``; ``T_m``, ``tau_s``, the psi's and ``fit`` stay the paper's
+of the move time or of the motor's ``T_m``, the move above is replaced by the time-optimal move with ``L``
+(``+U, -U, +U``) at the same ratio and ``rho``: every physical quantity and limit, the free gear's ratio,
+``"auto"`` and ``min_move_time`` are those of the move with ``L``; ``T_m``, ``tau_s``, the psi's and ``fit`` stay the paper's
 normalised quantities (``docs/drives.md``, "Inductance").
 
 Input powers are electrical (``U i``).  The paper's ``P_io = 4 P_m`` holds for an ideal motor, whose data

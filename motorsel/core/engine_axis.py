@@ -213,7 +213,7 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
     }[move.objective]
     margin = full(c["margin"], np.inf)
     cand = np.flatnonzero(feasible)
-    order = cand[np.lexsort((cand, -margin[cand], key[cand]))]
+    order = cand[np.lexsort((cand, -np.round(margin[cand], 12), key[cand]))]  # (margin ties to 12 digits)
     zero = np.where(valid, 1.0, 0.0)
     psi_m = kf * kf * p_m * onep * psi_scale
     return EngineResult(

@@ -147,7 +147,7 @@ def _block(
     sel = inductance.selected(p)
     if sel.size:  # the winding inductance is a visible share of the move: the move with L, its ratio
         ratio, eta, ome = ratio.copy(), eta.copy(), ome.copy()
-        free_l = inductance.ratio_selected(p, move)
+        free_l = inductance.ratio_selected(p, move, eta_objective)
         if free_l.size:
             ratio[free_l] = inductance.free_ratio(p.take(free_l), ratio[free_l], rho[free_l], move, eta_objective)
             eta[free_l] = theory.eta_from_gear(ratio[free_l], im[free_l], il)
@@ -304,7 +304,7 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
         gear = np.flatnonzero(params.free & valid)
         if gear.size:
             g_fast, _, t_fast = fastest_ratio(params.take(gear), rho_in[gear], move.distance, move)
-            sub_l = inductance.ratio_selected(params.take(gear), move)  # the fastest ratio with L, from there
+            sub_l = inductance.ratio_selected(params.take(gear), move, "time")  # the fastest ratio with L, from there
             if sub_l.size:
                 g_fast[sub_l] = inductance.free_ratio(params.take(gear[sub_l]), g_fast[sub_l], rho_in[gear[sub_l]],
                                                       move, "time", guess=t_fast[sub_l])  # fmt: skip
@@ -377,7 +377,9 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
         "price": np.where(np.isfinite(price), price, np.inf),
     }[move.objective]
     cand = np.flatnonzero(feasible)
-    order = cand[np.lexsort((cand, -out["margin"][cand], key[cand]))]
+    # (ties: the larger margin, to 12 digits -- an ideal gear at its range's end and the direct coupling differ by
+    # an ulp -- then the candidate's index)
+    order = cand[np.lexsort((cand, -np.round(out["margin"][cand], 12), key[cand]))]
 
     p_l = float(theory.load_power(move.distance, move.load_inertia, move.move_time))
     result = EngineResult(

@@ -9,9 +9,9 @@ free gear's ratio for the objective with ``L`` (a scan of ``ln G`` and golden-se
 :func:`shortest_time` the shortest move within every limit.
 
 Which candidates: those with ``Candidates.inductance > 0``, which :func:`motorsel.core.candidates.build` sets
-where the datasheet gives ``L`` and ``L / R`` exceeds :data:`SOLVE_SHARE` of the move time (below it the
-voltage changes by less than about 0.3 %, measured in ``tests/test_engine_inductance.py``, and the paper's
-move stands).
+where the datasheet gives ``L`` and ``L / R`` exceeds :data:`SOLVE_SHARE` of the move time or of the motor's
+``T_m`` (below both the voltage changes by less than about 0.3 % and the peak current by less than about 1 %,
+measured in ``tests/test_engine_inductance.py``, and the paper's move stands).
 
 Kept from the paper with ``L``: ``T_m``, ``tau_s``, the ``psi``'s and ``fit`` are the paper's normalised
 quantities of the same ratio (they have no meaning with ``L``); every physical quantity (voltage, currents,
@@ -44,9 +44,10 @@ _F_TOL = 1e-10  # |ln usage| accepted as at the limit
 _SPAN = 60.0  # the bracket of the shortest move: within e^60 of the guess
 
 RATIO_SHARE = 1e-2
-"""``L / R`` over the move time above which the free gear's ratio is chosen again with the inductance; below it
-the paper's ratio is kept (the optimum moves by less than ``1.5 L / (R T)`` in ``ln G``, and the objective is
-flat there: the paper's ratio costs it less than about 1e-4, measured in ``tests/test_engine_inductance.py``)."""
+"""``L / R`` over the move time above which the free gear's least-voltage ratio is chosen again with the inductance
+(the other objectives: always, :func:`ratio_selected`); below it the paper's ratio is kept (the optimum moves by
+less than ``1.5 L / (R T)`` in ``ln G``, and the objective is flat there: the paper's ratio costs it less than
+about 1e-4, measured in ``tests/test_engine_inductance.py``)."""
 
 
 def selected(c: Candidates) -> np.ndarray:
@@ -54,9 +55,13 @@ def selected(c: Candidates) -> np.ndarray:
     return np.flatnonzero(c.inductance > 0.0)
 
 
-def ratio_selected(c: Candidates, move: MoveSpec) -> np.ndarray:
-    """Indices of the free gears whose ratio is chosen with the inductance (:data:`RATIO_SHARE`)."""
-    return np.flatnonzero(c.free & (c.inductance > RATIO_SHARE * move.move_time * c.resistance))
+def ratio_selected(c: Candidates, move: MoveSpec, objective: str) -> np.ndarray:
+    """Indices of the free gears whose ratio is chosen with the inductance for ``objective``: every one solved with
+    it for "peak", "average" and "time" (their optimum follows the peak current, which the inductance changes at
+    first order: on the RE 40 at 0.46 % the fastest ratio moves by 6 % in ``ln G``); above :data:`RATIO_SHARE`
+    for the least voltage ("rated", "mass", "price"), which is flat at its optimum."""
+    share = SOLVE_SHARE if objective in ("peak", "average", "time") else RATIO_SHARE
+    return np.flatnonzero(c.free & (c.inductance > share * move.move_time * c.resistance))
 
 
 def _motor_constants(c: Candidates) -> tuple[FloatArray, FloatArray]:

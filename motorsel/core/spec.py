@@ -59,8 +59,10 @@ the current then lags the voltage by a visible part of the move, and the voltage
 (:mod:`motorsel.core.inductance`) and flags only the candidates it could not solve so."""
 
 INDUCTANCE_SOLVE_SHARE = 1e-3
-"""The share of the move time above which the paper engine solves the move with the winding inductance
-(:mod:`motorsel.core.inductance`); below it the voltage the move needs changes by less than about 0.3 %."""
+"""The share of the move time, or of the motor's mechanical time constant ``T_m`` (rotor and gearhead inertia),
+above which the paper engine solves the move with the winding inductance (:mod:`motorsel.core.inductance`); below
+both the voltage the move needs changes by less than about 0.3 % and the peak current by less than about 1 %
+(``tests/test_engine_inductance.py``)."""
 
 PROFILE_KINDS: tuple[str, ...] = ("optimal", "triangle", "trapezoid", "s-curve")
 """``MoveSpec.profile``: the time-optimal move (default) or a prescribed profile every candidate must follow

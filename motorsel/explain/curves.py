@@ -46,9 +46,30 @@ def _inductive_curves(spec: eng.MoveSpec, cand: dict[str, Any], lm: dict[str, fl
     """:func:`move_curves` for the move with the inductance: ``+U`` to ``t_1``, ``-U`` to ``t_2``, ``+U`` to ``T``
     (the current is continuous; both switches are sampled)."""
     t_1, t_2 = lm["switch_time"], lm["reverse_time"]
-    t = np.unique(np.concatenate([np.linspace(0.0, spec.move_time, samples), [t_1, t_2]]))
-    tr = inductive.trajectory(lm["resistance"], lm["inductance"], lm["k_t"], lm["inertia"], lm["voltage"], t_1, t_2, t,
-                              k_e=lm["k_e"])  # fmt: skip
+
+    def at(times: np.ndarray) -> dict[str, np.ndarray]:
+        return inductive.trajectory(lm["resistance"], lm["inductance"], lm["k_t"], lm["inertia"], lm["voltage"], t_1,
+                                    t_2, times, k_e=lm["k_e"])  # fmt: skip
+
+    # denser after each switch, where the current swings with the electrical time constant
+    tau_e = lm["inductance"] / lm["resistance"]
+    fast = [np.linspace(ts, min(ts + 6.0 * tau_e, spec.move_time), samples // 4) for ts in (t_1, t_2)]
+    # (four times the paper move's samples: the current's turns after the switches are sharper)
+    t = np.unique(np.concatenate([np.linspace(0.0, spec.move_time, 4 * samples), [t_1, t_2], *fast]))
+    tr = at(t)
+    # the peaks sampled exactly: the peak speed where the current crosses zero, the peak current where di/dt = 0
+    # (u - R i - k_e w = 0), each by bisection between the samples around the sampled peak
+    emf = tr["voltage"] - lm["resistance"] * tr["current"] - lm["k_e"] * tr["speed"]
+    extra = [_crossing(at, t, tr["current"], int(np.argmax(tr["speed"])), "current", None)]
+    k = int(np.argmax(np.abs(tr["current"])))
+    extra.append(_crossing(at, t, emf, k, "emf", lm))
+    t = np.unique(np.concatenate([t, [x for x in extra if x is not None]]))
+    tr = at(t)
+    # each switch twice, the left limit (the voltage before it) then the right, so the power's jump is vertical
+    left = np.flatnonzero((t == t_1) | (t == t_2))
+    t = np.insert(t, left, t[left])
+    for key in tr:
+        tr[key] = np.insert(tr[key], left, -tr[key][left] if key == "voltage" else tr[key][left])
     g_ratio, rho = cand["gear_ratio"], cand["rho"]
     current, voltage = tr["current"], tr["voltage"]
     a_r = t_1 / spec.move_time
@@ -56,7 +77,7 @@ def _inductive_curves(spec: eng.MoveSpec, cand: dict[str, Any], lm: dict[str, fl
     return {
         "alpha": t / spec.move_time,
         "time": t,
-        "decelerating": t >= t_1,
+        "decelerating": np.arange(t.size) > np.flatnonzero(t == t_1)[0],
         "load_speed": tr["speed"] / g_ratio,
         "motor_speed": tr["speed"],
         "position": tr["position"] / g_ratio,
@@ -74,6 +95,29 @@ def _inductive_curves(spec: eng.MoveSpec, cand: dict[str, Any], lm: dict[str, fl
         "reversal_motor_speed": float(np.interp(t_1, t, tr["speed"])),
         "electrical_time_constant": lm["inductance"] / lm["resistance"],
     }
+
+
+def _crossing(at, t: np.ndarray, f: np.ndarray, k: int, key: str, lm: dict[str, float] | None) -> float | None:
+    """The time of the sign change of ``f`` next to sample ``k`` (``key``: the trajectory's ``current``, or
+    ``emf`` = ``u - R i - k_e w``), by bisection; None where there is none within one sample either side (the
+    peak is at a switch or an end, already sampled)."""
+    for lo, hi in ((k - 1, k), (k, k + 1)):
+        if lo < 0 or hi >= t.size or not (f[lo] * f[hi] < 0.0):
+            continue
+        a, b, fa = float(t[lo]), float(t[hi]), float(f[lo])
+        for _ in range(80):
+            mid = 0.5 * (a + b)
+            tr = at(np.array([mid]))
+            fm = float(tr["current"][0] if lm is None else
+                       tr["voltage"][0] - lm["resistance"] * tr["current"][0] - lm["k_e"] * tr["speed"][0])  # fmt: skip
+            if (fm < 0.0) == (fa < 0.0):
+                a, fa = mid, fm
+            else:
+                b = mid
+            if b - a <= 1e-15 * b:
+                break
+        return 0.5 * (a + b)
+    return None
 
 
 def move_curves(spec: eng.MoveSpec, motor: dict[str, Any], cand: dict[str, Any], samples: int = 401,
