@@ -73,7 +73,7 @@ RANK_REPR = """\
 <RankResult move.toml: 90° in 60 ms, load inertia 1.2 kg·cm²; objective rated
  12 evaluated, 1 feasible, 1 listed
  #1 maxon 110045 (A-max 16 Ø16 mm, Precious Metal Brushes…), ideal gear 33.62:1
-    P_m 1.54 W, supply 29.7 V, peak current 1.96 A, peak speed 15965 rpm, heat 34.5 W, min time 51.1 ms, margin 16%>"""
+    P_m 1.54 W, supply 29.8 V, peak current 1.95 A, peak speed 15970 rpm, heat 34.5 W, min time 51.1 ms, margin 16%>"""
 
 
 def test_rank_repr_is_the_move_the_counts_and_the_first(request_) -> None:
@@ -83,7 +83,7 @@ def test_rank_repr_is_the_move_the_counts_and_the_first(request_) -> None:
     # RE 40 pairs; the key numbers are the #1's JSON values in display units
     c = r.candidates[0]
     assert (r.evaluated, r.feasible, c["vendor"], c["part_number"]) == (12, 1, "maxon", "110045")
-    pairs = ((1.54, c["P_m"]), (29.7, c["voltage"]), (1.96, c["peak_current"]), (15965, c["peak_speed"] * RPM),
+    pairs = ((1.54, c["P_m"]), (29.8, c["voltage"]), (1.95, c["peak_current"]), (15970, c["peak_speed"] * RPM),
              (34.5, c["motor_dissipation_avg"]), (51.1, c["min_move_time"] * 1e3),
              (33.62, c["gear_ratio"]))  # fmt: skip
     for shown, value in pairs:
@@ -114,7 +114,7 @@ def test_explanation_repr_feasible_and_rejected(request_) -> None:
         "<Explanation move.toml: maxon 110045 (A-max 16 Ø16 mm, Precious Metal Brushes…), ideal gear 33.62:1\n"
         " 90° in 60 ms, load inertia 1.2 kg·cm²; objective rated\n"
         " feasible, rank 1 of 1\n"
-        " P_m 1.54 W, supply 29.7 V, peak current 1.96 A, peak speed 15965 rpm, heat 34.5 W, min time 51.1 ms, "
+        " P_m 1.54 W, supply 29.8 V, peak current 1.95 A, peak speed 15970 rpm, heat 34.5 W, min time 51.1 ms, "
         "margin 16%\n"
         " margins: supply 38%, current 80%, speed 16%, winding 95%>"
     )
@@ -127,10 +127,10 @@ def test_explanation_repr_feasible_and_rejected(request_) -> None:
         "<Explanation move.toml: maxon 148867 (RE 40 Ø40 mm, Graphite Brushes, 150 Watt), gearhead maxon 203115 "
         "12.25:1\n"
         " 90° in 60 ms, load inertia 1.2 kg·cm²; objective rated\n"
-        " rejected: peak current 74.1 A > 10 A\n"
-        " P_m 480 W, supply 11.1 V, peak current 74.1 A, peak speed 3500 rpm, heat 74.1 W, min time 397 ms, "
-        "margin -641%\n"
-        " margins: supply 77%, current exceeded (-641%), speed 56%, gearhead torque 88%, winding 100%>"
+        " rejected: peak current 66 A > 10 A\n"
+        " P_m 480 W, supply 11.1 V, peak current 66 A, peak speed 3501 rpm, heat 72.8 W, min time 354 ms, "
+        "margin -560%\n"
+        " margins: supply 77%, current exceeded (-560%), speed 56%, gearhead torque 90%, winding 100%>"
     )
 
 
@@ -229,8 +229,8 @@ def test_explanation_html_limits_table_in_display_units(request_) -> None:
     shown = {row[0]: row[1:] for row in limits["rows"]}
     # gearhead GP 42 C 203115: max intermittent torque 11.3 N m (selection_helpers); the drive's 10 A; 48 V
     # the gear transmits (1 - eta) of the motor's torque times G: 5 % here (rotor 142 g cm^2, load 8 g cm^2 at it)
-    assert shown["gearhead peak torque"][1:4] == ["11300", "mN·m", "88"]
-    assert shown["peak current"][1:] == ["10", "A", "-641", "exceeded"]
+    assert shown["gearhead peak torque"][1:4] == ["11300", "mN·m", "90"]
+    assert shown["peak current"][1:] == ["10", "A", "-560", "exceeded"]  # (with L: no plug jump, 66 A, not 74 A)
     assert shown["supply voltage"][1:3] == ["48", "V"]
     assert shown["peak motor speed"][1:3] == ["8000", "rpm"]  # the GP 42 C input 8000 rpm (the RE 40: 12000)
     assert "average motor dissipation" not in shown  # no dwell: not a limit of this move

@@ -171,8 +171,9 @@ def test_drive_mode_errors(tmp_path, text: str, message: str) -> None:
 
 
 def test_inductance_not_checked_or_flagged() -> None:
-    """The model neglects the winding inductance: "not checked" where L is not given; flagged where L / R is more
-    than 5 % of the move time (RE 40 148867: 0.082 mH / 0.299 ohm = 0.27 ms, maxon_web_2019_ekrimsk.csv)."""
+    """"Not checked" where L is not given; the loaded engine (servo drive) neglects L and flags it where L / R is more
+    than 5 % of the move time; the paper engine solves that move with L and does not (RE 40 148867: 0.082 mH /
+    0.299 ohm = 0.27 ms, maxon_web_2019_ekrimsk.csv)."""
     from motorsel.core.engine import INDUCTANCE, INDUCTANCE_NEGLECTED
 
     with_l = dict(RE40_24V, terminal_inductance=0.082e-3)
@@ -181,7 +182,9 @@ def test_inductance_not_checked_or_flagged() -> None:
     fast = evaluate(MoveSpec(1e-5, 0.05, 0.003, kinds=("direct",)), cat)
     assert [bool(u & INDUCTANCE) for u in slow.unchecked] == [False, True]
     assert [bool(u & INDUCTANCE_NEGLECTED) for u in slow.unchecked] == [False, False]  # 0.45 % of 60 ms
-    assert [bool(u & INDUCTANCE_NEGLECTED) for u in fast.unchecked] == [True, False]  # 9 % of 3 ms
+    assert [bool(u & INDUCTANCE_NEGLECTED) for u in fast.unchecked] == [False, False]  # 9 % of 3 ms: solved
+    servo = evaluate(MoveSpec(1e-5, 0.05, 0.003, kinds=("direct",), drive_mode="servo", current_max=1e3), cat)
+    assert [bool(u & INDUCTANCE_NEGLECTED) for u in servo.unchecked] == [True, False]
 
 
 @pytest.mark.parametrize("mode", ["voltage", "servo"])

@@ -70,8 +70,8 @@ feasible candidate can carry ``unchecked`` bits, which a caller must show next t
 Winding inductance (:mod:`motorsel.core.inductance`): where the datasheet gives ``L`` and ``L / R`` exceeds 0.1 %
 of the move time or of the motor's ``T_m``, the move above is replaced by the time-optimal move with ``L``
 (``+U, -U, +U``) at the same ratio and ``rho``: every physical quantity and limit, the free gear's ratio,
-``"auto"`` and ``min_move_time`` are those of the move with ``L``; ``T_m``, ``tau_s``, the psi's and ``fit`` stay the paper's
-normalised quantities (``docs/drives.md``, "Inductance").
+``"auto"`` and ``min_move_time`` are those of the move with ``L``; ``T_m``, ``tau_s``, the psi's and ``fit`` stay
+the paper's normalised quantities (``docs/drives.md``, "Inductance").
 
 Input powers are electrical (``U i``).  The paper's ``P_io = 4 P_m`` holds for an ideal motor, whose data
 satisfy ``V_n^2 = R_m Q_mo N_m_inf``; real datasheets satisfy it only to their rounding (0.3 % for the
