@@ -241,6 +241,17 @@ def test_reported_candidates_make_the_move_in_time(move_file: Path, objective: s
         g = c["gear_ratio"]
         spec = r.move
         inertia = inertia_m + spec.load_inertia / g**2
+        ind = float(m.terminal_inductance[i])
+        if np.isfinite(ind) and ind > 0.0 and not any(u.startswith("inductance (L/R") for u in c["unchecked"]):
+            # solved with the winding inductance: the +U, -U, +U move at the reported voltage that ends at rest in
+            # T_s (switch instants by shooting) covers the distance
+            from test_engine_inductance import _shoot
+
+            circuit = {"res": rm * (1 + c["rho"]), "ind": ind, "kt": q0 * rm / v_n, "ke": v_n / n0,
+                       "inertia": inertia, "dist": spec.distance * g}  # fmt: skip
+            end = _shoot(circuit, c["voltage"], spec.move_time)
+            assert end.distance == pytest.approx(spec.distance * g, rel=1e-9)
+            continue
         t = _simulate(c["voltage"], rm * (1 + c["rho"]), v_n / n0, q0 * rm / v_n, inertia, spec.distance * g)
         assert t == pytest.approx(spec.move_time, rel=1e-6)
 
