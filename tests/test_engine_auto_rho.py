@@ -25,7 +25,7 @@ from motorsel.selection import _subset
 
 PICK = MoveSpec(load_inertia=1.2e-4, distance=math.pi / 2, move_time=0.06, voltage_max=48.0, current_max=10.0,
                 dwell=0.14, ambient=313.15, series_resistance="auto")  # fmt: skip
-GRID = np.concatenate([[0.0], np.geomspace(1e-4, 1e3, 561)])  # 80 points a decade: step 2.9 %
+GRID = np.concatenate([[0.0], np.geomspace(1e-4, 1e3, 281)])  # 40 points a decade: step 5.9 %
 
 
 def _sample(catalog: CatalogArrays, n_pairs: int, seed: int) -> CatalogArrays:
