@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from motorsel.core import theory
-from motorsel.core.limits import LIMIT_RTOL, Candidates, check, voltage_scale_limit
+from motorsel.core.limits import LIMIT_RTOL, Candidates, check, heat, voltage_scale_limit
 from motorsel.core.limits import operating_point as paper_point
 from motorsel.core.moves import inductive
 from motorsel.core.numerics import FloatArray
@@ -105,15 +105,9 @@ def operating_point(
     onep = 1.0 + rho
     t = np.broadcast_to(ts, ok.shape)
     k = sol.k
-    duty = 1.0 if move.dwell is None else t / (t + move.dwell)
     p_in = sol.copper_loss / t  # the supply's net energy is all copper loss: both ends at rest
     p_move = p_in / onep
-    diss = p_move * duty
-    x = -np.expm1(-t / c.winding_tau)
-    if move.dwell is None:
-        rise = p_move * c.winding_rth * x
-    else:
-        rise = (p_move - diss) * c.winding_rth * x + diss * c.winding_rth_total
+    diss, rise = heat(c, p_move, t, move)
     stall = k * c.nominal_voltage / c.resistance
     new = {
         "voltage": sol.voltage,

@@ -123,17 +123,8 @@ def operating_point(
     # datasheet values agree with it only to their rounding (0.3 % for the RE 40), so the psi's are scaled
     # by c = V_n^2 / (R_m Q_mo N_m_inf), which makes input_power_peak = voltage * peak_current exactly.
     scale = c.nominal_voltage * c.nominal_voltage / (c.resistance * q0 * n0) * p_l
-    duty = 1.0 if move.dwell is None else ts / (ts + move.dwell)
     p_move = psi_iav * scale / onep  # motor dissipation while the move lasts
-    dissipation = p_move * duty
-    # Winding temperature (first-order winding on its housing, time constant tau_w): during one move it
-    # rises by P_move R_wh (1 - e^{-T_s/tau_w}) from where it starts -- the ambient for a single move, the
-    # cycle's mean T_amb + P_avg (R_wh + R_ha) with a [duty] (then by the excess P_move - P_avg).
-    x = -np.expm1(-ts / c.winding_tau)
-    if move.dwell is None:
-        winding_rise = p_move * c.winding_rth * x
-    else:
-        winding_rise = (p_move - dissipation) * c.winding_rth * x + dissipation * c.winding_rth_total
+    dissipation, winding_rise = heat(c, p_move, ts, move)
     return {
         "T_m": t_m,
         "tau_s": tau,
@@ -184,6 +175,21 @@ def tightened(c: Candidates, move: MoveSpec, margin: float) -> tuple[Candidates,
                              current_max=None if move.current_max is None else move.current_max * f,
                              supply_fraction=frac)  # fmt: skip
     return c2, m2
+
+
+def heat(c: Candidates, p_move: FloatArray, move_time: FloatArray, move: MoveSpec) -> tuple[FloatArray, FloatArray]:
+    """``(dissipation, winding_rise)`` of a move whose motor dissipates ``p_move`` [W] while it lasts: the average
+    over the cycle (``T_s / (T_s + dwell)`` of it with a dwell) and the winding's rise in one move.
+
+    Winding temperature (first-order winding on its housing, time constant tau_w): during one move it rises by
+    ``P_move R_wh (1 - e^{-T_s/tau_w})`` from where it starts -- the ambient for a single move, the cycle's mean
+    ``T_amb + P_avg (R_wh + R_ha)`` with a [duty] (then by the excess ``P_move - P_avg``)."""
+    duty = 1.0 if move.dwell is None else move_time / (move_time + move.dwell)
+    dissipation = p_move * duty
+    x = -np.expm1(-move_time / c.winding_tau)
+    if move.dwell is None:
+        return dissipation, p_move * c.winding_rth * x
+    return dissipation, (p_move - dissipation) * c.winding_rth * x + dissipation * c.winding_rth_total
 
 
 def limits(c: Candidates, rho: FloatArray, move: MoveSpec) -> tuple[FloatArray, FloatArray]:
