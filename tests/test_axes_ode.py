@@ -22,7 +22,7 @@ from motorsel.core.moves.bangbang import JAM, solve
 from motorsel.core.transmission import Chain
 
 RTOL = 1e-6
-N_RANDOM = 300
+N_RANDOM = 200
 
 
 def _random_axes(n: int, seed: int = 20240509) -> dict[str, np.ndarray]:

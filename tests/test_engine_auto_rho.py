@@ -47,7 +47,7 @@ def _feasible_on_grid(move: MoveSpec, cat: CatalogArrays, idx: np.ndarray, grid:
     return (reasons == 0).reshape(grid.size, idx.size)
 
 
-@pytest.mark.parametrize("objective", ["rated", "average", "peak"])
+@pytest.mark.parametrize("objective", ["rated", "peak"])  # ("average": the same constrained free gear as "peak")
 def test_auto_rho_is_the_smallest_feasible_rho(bundled_catalog, objective: str) -> None:  # noqa: F811
     """At a fixed winding temperature (the cycle's own would make each grid point a warm iteration of its own; the
     search for rho is the same), the candidates that need a resistor or find none, against every grid rho."""

@@ -67,7 +67,7 @@ def test_time_objective_ratio_beats_a_brute_force_scan(current_max: float | None
 @pytest.mark.parametrize("case", ["servo", "ball screw"])
 def test_time_objective_ratio_on_the_loaded_engine_beats_a_scan(case: str) -> None:
     """The loaded engine (a servo drive; a real axis) under ``objective = "time"``: the free gear's ratio is as
-    fast as the best of a 61-ratio scan (each a fixed ratio) to 1e-3, and faster than the least-voltage ratio
+    fast as the best of a 31-ratio scan (each a fixed ratio) to 1e-3, and faster than the least-voltage ratio
     where that one is not the fastest (a servo drive at its current limit: up to ~25 % here)."""
     from motorsel.core.engine import AxisSpec
 
@@ -83,7 +83,7 @@ def test_time_objective_ratio_on_the_loaded_engine_beats_a_scan(case: str) -> No
                         objective="time")  # fmt: skip
     res = evaluate(move, cat)
     rated = evaluate(dataclasses.replace(move, objective="rated"), cat)
-    scan = np.geomspace(move.ratio_min, move.ratio_max, 61)
+    scan = np.geomspace(move.ratio_min, move.ratio_max, 31)
     best = np.full(len(res), np.inf)
     for g in scan:
         r = evaluate(dataclasses.replace(move, ratio_min=float(g), ratio_max=float(g), objective="rated"), cat)

@@ -194,7 +194,13 @@ def _close(got: Any, want: Any, where: str = "") -> None:
         assert got == want, where
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+# one example of each engine path (the paper's voltage drive with L and the ideal gear; the real axis; a servo
+# example through the loaded engine): every example also runs through the CLI in test_examples.py, and the suite
+# must stay within CI's time
+JSON_EXAMPLES = [p for p in EXAMPLES if p.stem in ("disk_drive_seek", "ball_screw_axis", "pick_and_place")]
+
+
+@pytest.mark.parametrize("path", JSON_EXAMPLES, ids=[p.stem for p in JSON_EXAMPLES])
 def test_cli_json_of_every_example_matches_a_rank_on_the_orm_catalogue(
     path: Path,
     bundled_db_url: str,  # noqa: F811
