@@ -197,17 +197,19 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
 
 
 def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, subset: np.ndarray | None = None,
-           light: bool = False, time_ratio: FloatArray | None = None) -> EngineResult:  # fmt: skip
+           light: bool = False, time_ratio: FloatArray | None = None,
+           free_ratios: FloatArray | None = None) -> EngineResult:  # fmt: skip
     """One evaluation with the winding at ``factor`` times ``R_25`` (None: cold), of the candidates ``subset``
     (None: all), without ``min_move_time`` if ``light``; the paper engine's free gears at ``time_ratio`` if given
     (the ``"time"`` objective's ratios already found at these factors, see
-    :func:`motorsel.core.engine_kernel.evaluate_catalog`)."""
+    :func:`motorsel.core.engine_kernel.evaluate_catalog`); a real axis's free gears at ``free_ratios`` if given
+    (:func:`motorsel.core.engine_axis.evaluate_axis`)."""
     if not uses_paper_engine(move):
         from motorsel.core.engine_axis import evaluate_axis
 
         # the servo move and the prescribed profiles are the loaded engine's; without an axis on the paper's
         # lossless bare inertia
-        return evaluate_axis(as_axis(move), catalog, factor, subset, light)
+        return evaluate_axis(as_axis(move), catalog, factor, subset, light, free_ratios)
     return evaluate_catalog(move, catalog, factor, subset, light, time_ratio)
 
 
@@ -266,7 +268,8 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
             fast[act] = sub.gear_ratio
     if merge:  # every candidate as last solved, at its final factor; the shortest move of the feasible ones
         fe = np.flatnonzero(res.feasible)
-        top = _solve(move, catalog, f, fe)
+        # each at the factor of its last light pass: the free gears' ratios of that pass, not searched again
+        top = _solve(move, catalog, f, fe, free_ratios=res.gear_ratio[fe])
         res = _put(res, top, fe)
         from motorsel.core.engine_axis import refit
 

@@ -102,10 +102,14 @@ def _load_torque(move: MoveSpec, s: Setup, ratio: FloatArray, f: LoadForces) -> 
 
 
 def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
-                  subset: np.ndarray | None = None, light: bool = False) -> EngineResult:  # fmt: skip
+                  subset: np.ndarray | None = None, light: bool = False,
+                  free_ratios: FloatArray | None = None) -> EngineResult:  # fmt: skip
     """:func:`motorsel.core.engine.evaluate` for a move with an ``axis`` (see the module docstring); the winding
     at ``resistance_factor`` times ``R_25``, the candidates ``subset`` alone (:func:`motorsel.core.candidates.
-    build`); ``light``: without ``min_move_time`` (``inf``), for the warm winding's iteration."""
+    build`); ``light``: without ``min_move_time`` (``inf``), for the warm winding's iteration; ``free_ratios``
+    (one per candidate built): the free gears' ratios already found at these resistance factors (the
+    warm winding's last light pass), taken instead of searching again (the search is elementwise: the same
+    bits)."""
     ax = move.axis
     assert ax is not None
     built = build(move, catalog, resistance_factor, subset)
@@ -122,7 +126,9 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
     ok = np.flatnonzero(valid)
     ratio = p.ratio.copy()
     free = np.flatnonzero(p.free & valid)
-    if free.size and s.profile is not None:  # a prescribed profile: the least RMS torque (the first direction)
+    if free.size and free_ratios is not None:
+        ratio[free] = np.asarray(free_ratios, dtype=np.float64)[free]
+    elif free.size and s.profile is not None:  # a prescribed profile: the least RMS torque (the first direction)
         sub = s.take(free)
         ratio[free] = axis_profile.free_ratio(s.profile, sub.motor, sub.chain(np.ones(free.size), directions(move)[0]),
                                               move.distance, move.move_time, move.ratio_min, move.ratio_max)
