@@ -46,6 +46,9 @@ _SCAN = 9  # ratios of the coarse scan of the free gear
 _GOLDEN = 40  # most parabolic / golden-section steps of the free gear's ratio (to a bracket of _RATIO_TOL)
 _RATIO_TOL = 1e-5  # width of the parabolic search's final bracket in ln G (then Newton on the slope)
 _POLISH_H = 3e-5  # central-difference step of that Newton in ln G
+_START_NEWTON = 4  # most Newton steps from a start (the warm winding's previous pass; then searched afresh)
+_START_STEP = 0.1  # the largest step from a start in ln G (beyond: searched afresh)
+_START_TOL = 1e-5  # a step from a start this small ends it (the fresh search's final bracket)
 _BISECT = 60  # most Illinois / bisection steps in ln T for min_move_time (to a width of 1e-10)
 
 
@@ -206,16 +209,28 @@ def _objective(sub: Sub, ratio: FloatArray, objective: str) -> FloatArray:
     return worst
 
 
-def free_ratio(s: Setup, idx: np.ndarray, objective: str) -> FloatArray:
+def free_ratio(s: Setup, idx: np.ndarray, objective: str, start: FloatArray | None = None) -> FloatArray:
     """The free gear's ratio for candidates ``idx``: a scan of ``ln G``, then successive parabolic interpolation
     on the best point and its neighbours, safeguarded by golden-section steps (Brent's rule: a parabolic step
-    must land inside the bracket and move less than half the step before last), to a bracket of 1e-7."""
+    must land inside the bracket and move less than half the step before last), to a bracket of 1e-7.
+
+    ``start`` (one per candidate, or None): the ratios found for the same candidates at a nearby resistance
+    (the warm winding's previous pass).  From each, Newton on the objective's slope (:func:`_from_start`);
+    a candidate where that is not clean (a step beyond ``_START_STEP``, no positive curvature, a value that
+    is not finite, a start near but not at an end of the range, no convergence in ``_START_NEWTON`` steps) is
+    searched afresh."""
     move = s.move
     n = idx.size
     a0, b0 = math.log(move.ratio_min), math.log(move.ratio_max)
     if a0 == b0:
         return np.full(n, move.ratio_min)
-    obj = "peak" if objective == "peak" else "average" if objective == "average" else "rated"
+    if start is not None:
+        x, done = _from_start(s, idx, np.log(np.asarray(start, dtype=np.float64)), a0, b0, _obj_name(objective))
+        rest = np.flatnonzero(~done)
+        if rest.size:
+            x[rest] = np.log(free_ratio(s, idx[rest], objective))
+        return np.exp(x)
+    obj = _obj_name(objective)
     sub = s.take(idx)
     grid = np.linspace(a0, b0, _SCAN)
     # the whole scan in one solve (fewer, larger array operations)
@@ -257,6 +272,51 @@ def free_ratio(s: Setup, idx: np.ndarray, objective: str) -> FloatArray:
         x[act] = np.where(better, u, xx)
         fx[act] = np.where(better, fu, flx)
     return np.exp(_polish(sub, x, fx, a, b, a0, b0, obj))
+
+
+def _obj_name(objective: str) -> str:
+    return "peak" if objective == "peak" else "average" if objective == "average" else "rated"
+
+
+def _from_start(s: Setup, idx: np.ndarray, x0: FloatArray, a0: float, b0: float,
+                obj: str) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
+    """Newton on the objective's slope in ``ln G`` from ``x0``, the slope and curvature from central differences
+    of step ``_POLISH_H`` (as :func:`_polish` ends the fresh search), at most ``_START_NEWTON`` steps.  ``(x,
+    done)``: ``done`` where a step of at most ``_START_TOL`` was reached (the error after it is of the order of
+    its square) with every step clean (finite values, positive curvature, at most ``_START_STEP``, within the
+    range with room for the differences); elsewhere ``x`` is ``x0`` and the caller searches afresh.  A start at
+    an end of the range (where the fresh search leaves a minimum at the end) stays there where the objective
+    still rises from it: ``f(end + h) > f(end)`` inward (with the first step's solve)."""
+    h = _POLISH_H
+    x = x0.copy()
+    ok = np.isfinite(x) & (x - 2.0 * h > a0) & (x + 2.0 * h < b0)
+    end = np.flatnonzero(np.isfinite(x) & ((x == a0) | (x == b0)))
+    inward = np.where(x[end] == a0, h, -h)
+    done = np.zeros(x.shape, dtype=bool)
+    act = np.flatnonzero(ok)
+    for it in range(_START_NEWTON):
+        ne = end.size if it == 0 else 0
+        if act.size == 0 and ne == 0:
+            break
+        xa = x[act]
+        m = act.size
+        pts = [xa + h, xa - h, xa] + ([x[end], x[end] + inward] if ne else [])
+        rows = np.concatenate([np.tile(idx[act], 3), idx[end], idx[end]]) if ne else np.tile(idx[act], 3)
+        vals = _objective(s.take(rows), np.exp(np.concatenate(pts)), obj)
+        if ne:
+            fe, fi = vals[3 * m : 3 * m + ne], vals[3 * m + ne :]
+            done[end] = np.isfinite(fe) & np.isfinite(fi) & (fi > fe)
+        fp, fm, fx = vals[:m], vals[m : 2 * m], vals[2 * m : 3 * m]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            curv = (fp - 2.0 * fx + fm) / (h * h)
+            step = -(fp - fm) / (2.0 * h) / curv
+        good = np.isfinite(step) & (curv > 0.0) & np.isfinite(fp + fm + fx) & (np.abs(step) <= _START_STEP)
+        good &= (xa + step - 2.0 * h > a0) & (xa + step + 2.0 * h < b0)
+        x[act] = np.where(good, xa + step, xa)
+        fin = good & (np.abs(step) <= _START_TOL)
+        done[act[fin]] = True
+        act = act[good & ~fin]
+    return np.where(done, x, x0), done
 
 
 def _polish(sub: Sub, x: FloatArray, fx: FloatArray, a: FloatArray, b: FloatArray, a0: float, b0: float,

@@ -198,18 +198,18 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
 
 def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, subset: np.ndarray | None = None,
            light: bool = False, time_ratio: FloatArray | None = None,
-           free_ratios: FloatArray | None = None) -> EngineResult:  # fmt: skip
+           free_ratios: FloatArray | None = None, ratio_start: FloatArray | None = None) -> EngineResult:  # fmt: skip
     """One evaluation with the winding at ``factor`` times ``R_25`` (None: cold), of the candidates ``subset``
     (None: all), without ``min_move_time`` if ``light``; the paper engine's free gears at ``time_ratio`` if given
     (the ``"time"`` objective's ratios already found at these factors, see
     :func:`motorsel.core.engine_kernel.evaluate_catalog`); a real axis's free gears at ``free_ratios`` if given
-    (:func:`motorsel.core.engine_axis.evaluate_axis`)."""
+    and its free gears' searches started from ``ratio_start`` (:func:`motorsel.core.engine_axis.evaluate_axis`)."""
     if not uses_paper_engine(move):
         from motorsel.core.engine_axis import evaluate_axis
 
         # the servo move and the prescribed profiles are the loaded engine's; without an axis on the paper's
         # lossless bare inertia
-        return evaluate_axis(as_axis(move), catalog, factor, subset, light, free_ratios)
+        return evaluate_axis(as_axis(move), catalog, factor, subset, light, free_ratios, ratio_start)
     return evaluate_catalog(move, catalog, factor, subset, light, time_ratio)
 
 
@@ -245,6 +245,8 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
     fast = res.gear_ratio.copy() if move.objective == "time" and not merge else None
     g = ratings.winding_factor(_ratings(move, catalog, res, f), r25, t_max)  # the resistance its heat gives
     f_old, g_old = f.copy(), g.copy()
+    axis = not uses_paper_engine(move)
+    last = res.gear_ratio.copy()  # real axes: each candidate's ratio at its last pass, the next search's start
     tol = thermal.ALPHA_CU * ratings.WINDING_XTOL
     for step in range(ratings.WINDING_ITER):
         act = np.flatnonzero(np.abs(g - f) > tol)
@@ -260,7 +262,8 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
             nxt = fa + (ga - fa) / (1.0 - q)
         f_old[act], g_old[act] = fa, ga
         f[act] = nxt
-        sub = _solve(move, catalog, f, act, light=True)
+        sub = _solve(move, catalog, f, act, light=True, ratio_start=last[act] if axis else None)
+        last[act] = sub.gear_ratio
         g[act] = ratings.winding_factor(_ratings(move, catalog, sub, f[act]), r25[act], t_max[act])
         if merge:
             res = _put(res, sub, act)
@@ -269,13 +272,13 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
     if merge:  # every candidate as last solved, at its final factor; the shortest move of the feasible ones
         fe = np.flatnonzero(res.feasible)
         # each at the factor of its last light pass: the free gears' ratios of that pass, not searched again
-        top = _solve(move, catalog, f, fe, free_ratios=res.gear_ratio[fe])
+        top = _solve(move, catalog, f, fe, free_ratios=last[fe])
         res = _put(res, top, fe)
         from motorsel.core.engine_axis import refit
 
         res = dataclasses.replace(res, order=fe[top.order], fit=refit(built, res))  # (fit: the motor's free gear)
     else:
-        res = _solve(move, catalog, f, time_ratio=fast)
+        res = _solve(move, catalog, f, time_ratio=fast, free_ratios=last if axis else None)
     return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
 
 

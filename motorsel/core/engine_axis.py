@@ -103,13 +103,16 @@ def _load_torque(move: MoveSpec, s: Setup, ratio: FloatArray, f: LoadForces) -> 
 
 def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
                   subset: np.ndarray | None = None, light: bool = False,
-                  free_ratios: FloatArray | None = None) -> EngineResult:  # fmt: skip
+                  free_ratios: FloatArray | None = None,
+                  ratio_start: FloatArray | None = None) -> EngineResult:  # fmt: skip
     """:func:`motorsel.core.engine.evaluate` for a move with an ``axis`` (see the module docstring); the winding
     at ``resistance_factor`` times ``R_25``, the candidates ``subset`` alone (:func:`motorsel.core.candidates.
     build`); ``light``: without ``min_move_time`` (``inf``), for the warm winding's iteration; ``free_ratios``
     (one per candidate built): the free gears' ratios already found at these resistance factors (the
     warm winding's last light pass), taken instead of searching again (the search is elementwise: the same
-    bits)."""
+    bits); ``ratio_start`` (likewise): the ratios found at a nearby resistance (the warm winding's previous
+    pass), each free gear's search started from its own (:func:`motorsel.core.axis_checks.free_ratio`; not for
+    the ``time`` objective, whose ratio is not the search's)."""
     ax = move.axis
     assert ax is not None
     built = build(move, catalog, resistance_factor, subset)
@@ -133,7 +136,8 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
         ratio[free] = axis_profile.free_ratio(s.profile, sub.motor, sub.chain(np.ones(free.size), directions(move)[0]),
                                               move.distance, move.move_time, move.ratio_min, move.ratio_max)
     elif free.size:
-        ratio[free] = free_ratio(s, free, move.objective)
+        start = None if ratio_start is None or move.objective == "time" else np.asarray(ratio_start)[free]
+        ratio[free] = free_ratio(s, free, move.objective, start)
         if move.objective == "time":  # the ratio of the shortest move within every limit
             ratio[free] = fastest_ratio(s, free, ratio[free])
     c = checks(s, s.take(ok), ratio[ok], move.move_time)
