@@ -368,3 +368,48 @@ def test_cli_text_has_the_cycle_section(cases, bundled_db_url: str, tmp_path: Pa
     assert f"Winding: peak {peak} °C (limit {_g(cyc['winding_temperature_limit'] - 273.15)} °C)" in out
     assert f"the shunt dumps {_g(cyc['shunt_energy'])} J per cycle" in out
     assert "winding temperature rise, peak in the cycle" in out
+
+
+# ---- the optimal move against prescribed profiles, every move of the cycle ------------------------------------
+
+#: each cycle's moves as its file writes them: (distance [m], time [s], the way it goes)
+CYCLE_MOVES = {"belt": [(0.3, 0.4, "up"), (0.3, 0.3, "down")], "lift": [(0.15, 0.5, "up"), (0.15, 0.5, "down")]}
+
+
+@pytest.mark.parametrize("name", list(CYCLES))
+def test_profiles_are_compared_for_every_move(cases, name: str) -> None:
+    """One comparison per move, each over its own distance and time: a 1/3 trapezoid's peak speed at the load is
+    1.5 d / T and a triangle's 2 d / T (the vendor manuals' formulas), at the motor times G / r_eff; the optimal
+    move's voltage, peak current and speed are the engine's for that move (the cycle's per-move numbers), and
+    it needs the least voltage of the three."""
+    _, _, c, ex = cases[name]
+    moves = ex.profiles["moves"]
+    assert [m["moves"] for m in moves] == [["1"], ["2"]]
+    assert ex.profiles["direction"] == "1" and ex.profiles["rows"] == moves[0]["rows"]
+    motor_per_load = c["gear_ratio"] / ex.axis["r_eff"]  # motor rad per m at the load
+    for m, (d, t, way), engine in zip(moves, CYCLE_MOVES[name], ex.cycle["moves"], strict=True):
+        assert (m["distance"], m["move_time"], m["direction"]) == (pytest.approx(d, rel=1e-12), t, way)
+        rows = m["rows"]
+        assert rows["trapezoid 1/3"]["peak_speed"] == pytest.approx(1.5 * d / t * motor_per_load, rel=1e-9)
+        assert rows["triangle"]["peak_speed"] == pytest.approx(2.0 * d / t * motor_per_load, rel=1e-9)
+        opt = rows["optimal"]
+        for key in ("voltage", "peak_current", "peak_speed"):
+            assert opt[key] == pytest.approx(engine[key], rel=1e-9), key
+        assert opt["voltage"] <= min(rows["trapezoid 1/3"]["voltage"], rows["triangle"]["voltage"])
+    # the two moves differ (payload out, empty back; up against gravity, down with it): so do their rows
+    assert moves[0]["rows"]["optimal"]["voltage"] != pytest.approx(moves[1]["rows"]["optimal"]["voltage"], rel=1e-3)
+
+
+def test_equal_moves_of_a_cycle_are_compared_once(bundled_db_url: str) -> None:  # noqa: F811
+    """The indexing table's six equal steps: one comparison, named for all six, in the text and the JSON."""
+    path = REPO / "data" / "examples" / "cycle_indexing_table.toml"
+    args = ["explain", "maxon", "DCX22S01EBKL665", str(path), "--db", bundled_db_url]
+    out = runner.invoke(app, [*args, "--json"])
+    assert out.exit_code == 0, out.output
+    moves = json.loads(out.output)["profiles"]["moves"]
+    assert [m["moves"] for m in moves] == [[str(i) for i in range(1, 7)]]
+    assert moves[0]["distance"] == pytest.approx(math.radians(60.0), rel=1e-12)
+    text = runner.invoke(app, args, env={"COLUMNS": "120"})
+    assert text.exit_code == 0, text.output
+    assert "Moves 1-6 of the cycle: 60° in 120 ms" in text.output
+    assert text.output.count("against prescribed profiles") == 1

@@ -247,18 +247,48 @@ def verdict_text(ex: Explanation) -> str:
     return f"Verdict: [green]feasible[/], [yellow]{limits}[/]: {e(', '.join(missing))}"
 
 
-def profiles_table(ex: Explanation):  # -> rich Table (rich is imported lazily)
-    """The optimal move beside a trapezoid and a triangle of the same move (:mod:`motorsel.explain.compare`),
-    or None where there is no move."""
-    from rich.table import Table
-
+def profiles_tables(ex: Explanation) -> list:  # -> rich Tables (rich is imported lazily)
+    """The optimal move beside a trapezoid and a triangle of the same move (:mod:`motorsel.explain.compare`), a
+    table for each distinct move (one for a single move); empty where there is no move."""
     p = ex.profiles
     if not p:
-        return None
-    rows = p["rows"]
+        return []
+    moves = p.get("moves") or [{"moves": [p["direction"]], "rows": p["rows"]}]
+    several = len(moves) > 1 or len(moves[0]["moves"]) > 1
+    tables = [_profiles_table(mv["rows"], _move_words(ex, mv) if several else "") for mv in moves]
+    tables[-1].caption = (
+        "The optimal move (full torque on the motor's own speed-torque line, then full braking) needs the least "
+        "voltage for the move time. Its shortest move is the servo drive's (current-limited), which a prescribed "
+        "profile needs too.")  # fmt: skip
+    tables[-1].caption_justify = "left"
+    return tables
+
+
+def _move_words(ex: Explanation, mv: dict) -> str:
+    """``Move 2 of the cycle: 300 mm in 200 ms`` (or ``The move up: ...``, ``Moves 1-6 of the cycle: ...``)."""
+    names = mv["moves"]
+    if names[0].isdigit():
+        nums = [int(n) for n in names]
+        run = len(nums) > 1 and nums == list(range(nums[0], nums[-1] + 1))
+        which = (f"moves {nums[0]}-{nums[-1]}" if run else "moves " + ", ".join(names) if len(nums) > 1
+                 else f"move {names[0]}") + " of the cycle"  # fmt: skip
+    else:
+        which = "the move " + " and ".join(names)
+    which = which[0].upper() + which[1:]
+    if "distance" not in mv:
+        return which
+    linear = bool((ex.axis or {}).get("linear"))
+    sign = "-" if names[0].isdigit() and mv.get("direction") == "down" else ""  # as the cycle's file writes it
+    dist = f"{sign}{_g(mv['distance'] * 1e3)} mm" if linear else f"{sign}{_g(math.degrees(mv['distance']))}°"
+    return f"{which}: {dist} in {_g(mv['move_time'] * 1e3)} ms"
+
+
+def _profiles_table(rows: dict, which: str):  # -> rich Table
+    from rich.table import Table
+
     names = list(rows)
-    t = Table(title=f"The time-optimal move against prescribed profiles (same motor, gear and move; {p['direction']})",
-              title_justify="left")  # fmt: skip
+    title = "The time-optimal move against prescribed profiles (same motor, gear and move)"
+    t = Table(title=title + (f"\n{which}" if which else ""), title_justify="left")
     t.add_column("")
     for n in names:
         t.add_column(n, justify="right")
@@ -284,10 +314,6 @@ def profiles_table(ex: Explanation):  # -> rich Table (rich is imported lazily)
         ("shortest move, supply and current limits", "shortest", 1e3, "ms"),
     ):
         t.add_row(label, *(cell(n, key, scale, unit) for n in names))
-    t.caption = ("The optimal move (full torque on the motor's own speed-torque line, then full braking) needs the "
-                 "least voltage for the move time. Its shortest move is the servo drive's (current-limited), which a "
-                 "prescribed profile needs too.")  # fmt: skip
-    t.caption_justify = "left"
     return t
 
 
@@ -366,7 +392,7 @@ def render(ex: Explanation) -> None:
 
     out.print(limits_table(ex))
     out.print(verdict_text(ex), soft_wrap=True)
-    if (pt := profiles_table(ex)) is not None:
+    for pt in profiles_tables(ex):
         out.print(pt)
 
     gm = ex.general

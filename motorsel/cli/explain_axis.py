@@ -9,7 +9,7 @@ import math
 from typing import TYPE_CHECKING, Any
 
 from motorsel.cli._common import console
-from motorsel.cli.explain import _RPM, _g, datasheet_table, limits_table, profiles_table, ranking_text, verdict_text
+from motorsel.cli.explain import _RPM, _g, datasheet_table, limits_table, profiles_tables, ranking_text, verdict_text
 
 if TYPE_CHECKING:
     from motorsel.explain import Explanation
@@ -188,7 +188,7 @@ def render_axis(ex: Explanation) -> None:
     out.print(ranking_text(ex), soft_wrap=True, markup=False)
     out.print(limits_table(ex))
     out.print(verdict_text(ex), soft_wrap=True)
-    if (pt := profiles_table(ex)) is not None:
+    for pt in profiles_tables(ex):
         out.print(pt)
     out.print("\n[bold]Assumptions[/] (the loaded axis, docs/axes.md):")
     for a in ex.assumptions:

@@ -9,7 +9,9 @@ prescribed profile needs a current-controlled drive to follow it (the paper's vo
 spike at the reversal that can make its own shortest move longer than a profile's).  The optimal move is
 then never longer than a prescribed one (tested): this is by how much.
 
-The move file's first direction is compared (``up`` for ``direction = "both"``).
+Every distinct move is compared: the one move of the file, both directions of ``direction = "both"``, each move
+of a duty cycle (moves that are the same -- the six equal steps of an indexing table -- once), each with its own
+distance, time and load.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import numpy as np
 
 from motorsel.core import engine as eng
 from motorsel.core.catalog_arrays import CatalogArrays
+from motorsel.core.cycle import legs
 from motorsel.core.engine_axis import SolvedMove, solved_moves
 from motorsel.core.moves import bangbang, profile_fit
 from motorsel.core.moves import profile as prof
@@ -57,26 +60,50 @@ def _optimal_shortest(sm: SolvedMove, distance: float, t_s: float, k_lim: float,
 
 
 def compare(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult) -> dict[str, Any]:
-    """``{"direction", "rows": {name: {...}}}`` for the one candidate of ``one`` (evaluated as ``res``; SI):
-    each row has ``voltage`` [V], ``peak_current`` [A], ``peak_torque`` and ``rms_torque`` [N m, motor],
-    ``peak_speed`` [rad/s, motor], ``energy_drawn`` and ``copper_loss`` [J] and ``shortest`` [s] (None where
-    the move cannot be made within the supply; None for any value that is not finite).  Empty where the candidate
-    has no move."""
+    """``{"direction", "rows": {name: {...}}, "moves": [...]}`` for the one candidate of ``one`` (evaluated as
+    ``res``; SI).  ``direction`` / ``rows``: the first move; ``moves``: every distinct move in order, each
+    ``{"moves": [names], "distance" [m or rad], "move_time" [s], "rows"}`` (``names``: the move's name --
+    ``"up"``/``"down"``, or the cycle's ``"1"``, ``"2"``, ... -- and those of the later moves that are the
+    same; a move without one to compare, a jam, is left out; ``"direction"``: ``"up"`` or ``"down"``, the
+    way it goes).  Each row has ``voltage`` [V], ``peak_current`` [A], ``peak_torque`` and ``rms_torque``
+    [N m, motor], ``peak_speed`` [rad/s, motor], ``energy_drawn`` and ``copper_loss`` [J] and ``shortest``
+    [s] (None where the move cannot be made within the supply; None for any value that is not finite).
+    Empty where the candidate has no move."""
     aspec = eng.as_axis(spec)
     valid, moves = solved_moves(aspec, one, res.gear_ratio, res.rho, eng.resistance_factor(res, one))
     if valid.size == 0:
         return {}
-    direction, sm = next(iter(moves.items()))
+    u_lim = float(res.voltage_limit[0])
+    out: list[dict[str, Any]] = []
+    seen: dict[tuple, dict[str, Any]] = {}
+    for leg in legs(aspec):
+        if leg.key in seen:
+            seen[leg.key]["moves"].append(leg.name)
+            continue
+        # the leg's own time where the first move takes spec.move_time (every move of a cycle as written)
+        rows = _rows(moves[leg.name], spec, leg.distance, leg.move_time, u_lim)
+        if rows is None:  # (this move has none to compare)
+            continue
+        seen[leg.key] = {"moves": [leg.name], "direction": leg.direction, "distance": leg.distance,
+                         "move_time": leg.move_time, "rows": rows}  # fmt: skip
+        out.append(seen[leg.key])
+    if not out:
+        return {}
+    return {"direction": out[0]["moves"][0], "rows": out[0]["rows"], "moves": out}
+
+
+def _rows(sm: SolvedMove, spec: eng.MoveSpec, distance: float, t_s: float,
+          u_lim: float) -> dict[str, dict[str, float | None]] | None:  # fmt: skip
+    """The comparison's rows for one move (``sm``, solved over ``distance`` in ``t_s``); None where it has no
+    move (a jam, non-physical data)."""
     r = sm.result
     if int(r.reasons[0]) & (bangbang.JAM | bangbang.BAD_INPUT):
-        return {}
+        return None
     m = sm.motor
     v_n, res_ohm = float(m.nominal_voltage[0]), float(m.resistance[0])
     kt = float(m.torque_constant[0])
-    u_lim = float(res.voltage_limit[0])
     k_lim = u_lim / v_n
     i_max = spec.current_max
-    t_s = spec.move_time
     rows: dict[str, dict[str, float]] = {}
     rms_i = math.sqrt(float(r.copper_loss[0]) / res_ohm / t_s)
     tq = np.abs(kt * np.concatenate([r.accel_current[:, 0], r.brake_current[:, 0]]))
@@ -91,11 +118,11 @@ def compare(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult) -> di
         # a prescribed profile needs a current-controlled drive to follow it: the fair optimal is the servo's,
         # the time-optimal move under both the supply and the current limit (the voltage drive's plugging
         # spike can make its own shortest move longer than a profile's)
-        "shortest": _optimal_shortest(sm, aspec.distance, t_s, k_lim, i_max),
+        "shortest": _optimal_shortest(sm, distance, t_s, k_lim, i_max),
     }
     for name, p in PROFILES:
-        pr = prof.evaluate(p, m, sm.chain, aspec.distance, t_s, resistance=res_ohm)
-        short = profile_fit.shortest_time(p, m, sm.chain, aspec.distance, u_lim,
+        pr = prof.evaluate(p, m, sm.chain, distance, t_s, resistance=res_ohm)
+        short = profile_fit.shortest_time(p, m, sm.chain, distance, u_lim,
                                           current_max=i_max if i_max is not None else math.inf,
                                           resistance=res_ohm, t_guess=t_s)  # fmt: skip
         rows[name] = {
@@ -109,8 +136,7 @@ def compare(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult) -> di
             "shortest": float(short[0]) if np.isfinite(short[0]) else math.nan,
         }
     # JSON-safe: a value the move cannot give (no feasible shortest move, an extreme input) is None
-    clean = {n: {k: (v if math.isfinite(v) else None) for k, v in row.items()} for n, row in rows.items()}
-    return {"direction": direction, "rows": clean}
+    return {n: {k: (v if math.isfinite(v) else None) for k, v in row.items()} for n, row in rows.items()}
 
 
 __all__ = ["PROFILES", "compare"]
