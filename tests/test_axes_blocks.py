@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_axes_ode import _random_axes, _solve
+from test_axes_ode import _random_axes, _solve, motor_chain
 
 from motorsel.core.moves import bangbang
 
@@ -89,7 +89,7 @@ def test_each_distinct_candidate_solved_once_gives_the_same_bits(axes, monkeypat
     p = _tiled(axes, 80)
     solved = []
     inner = bangbang._solve
-    monkeypatch.setattr(bangbang, "_solve", lambda *a: solved.append(a[-1]) or inner(*a))
+    monkeypatch.setattr(bangbang, "_solve", lambda *a: solved.append(a[9]) or inner(*a))  # (a[9]: n)
     if collide:
         monkeypatch.setattr(_distinct, "_MUL", np.uint64(0))  # every row hashes to 0
     once = _fields(_solve(p))
@@ -99,3 +99,17 @@ def test_each_distinct_candidate_solved_once_gives_the_same_bits(axes, monkeypat
     assert solved[-1] == N * 80
     for key, val in every.items():
         assert once[key].shape == val.shape and np.array_equal(once[key], val, equal_nan=True), key
+
+
+def test_without_the_tables_every_other_output_is_the_same(axes) -> None:
+    """``tables=False`` (the engine's checks) leaves the segment tables empty, ``(0, n)``, and every other output
+    bit for bit as with them."""
+    motor, chain = motor_chain(axes)
+    whole = _fields(bangbang.solve(motor, chain, axes["dist"], axes["ts"], k_max=np.inf))
+    bare = _fields(bangbang.solve(motor, chain, axes["dist"], axes["ts"], k_max=np.inf, tables=False))
+    for key, val in whole.items():
+        if key in bangbang._TABLES:
+            assert bare[key].shape == (0, N), key
+            assert val.shape[0] >= 1, key
+        else:
+            assert np.array_equal(bare[key], val), key

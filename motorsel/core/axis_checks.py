@@ -124,7 +124,9 @@ class Sub:
         )
 
     def solve(self, ratio: FloatArray, direction: str, move_time: FloatArray | float,
-              stage_squares: bool = True) -> bangbang.BangBangResult:  # fmt: skip
+              stage_squares: bool = True, tables: bool = False) -> bangbang.BangBangResult:  # fmt: skip
+        """The move ``direction`` of each candidate at ``ratio``; ``stage_squares`` and ``tables`` (the segment
+        tables, which only a trajectory needs: empty here unless asked) as for :func:`bangbang.solve`."""
         f, leg = self.s.forces[direction], self.s.legs[direction]
         move_time = leg_time(leg, self.s.move, move_time)
         if self.s.profile is not None:
@@ -132,7 +134,7 @@ class Sub:
                                       move_time, f.hold, f.static_friction)  # type: ignore[return-value]
         return bangbang.solve(self.motor, self.chain(ratio, direction), leg.distance, move_time,
                               k_max=self.k_max, hold=f.hold, static_friction=f.static_friction,
-                              current_max=self.i_max, stage_squares=stage_squares)  # fmt: skip
+                              current_max=self.i_max, stage_squares=stage_squares, tables=tables)  # fmt: skip
 
     def solve_all(self, ratio: FloatArray, move_time: FloatArray | float,
                   stage_squares: bool = True) -> dict[str, bangbang.BangBangResult]:  # fmt: skip
@@ -184,7 +186,7 @@ class Sub:
                              hold=stack([f.hold for f in fs]),
                              static_friction=stack([f.static_friction for f in fs]),
                              current_max=None if self.i_max is None else stack([self.i_max] * k),
-                             stage_squares=stage_squares)  # fmt: skip
+                             stage_squares=stage_squares, tables=False)  # fmt: skip
         return {d: _half(res, i * n, (i + 1) * n) for i, d in enumerate(dirs)}
 
 

@@ -352,6 +352,6 @@ def solved_moves(move: MoveSpec, catalog: CatalogArrays, ratio: FloatArray, rho:
     ok = np.flatnonzero(built.valid)
     sub = s.take(ok)
     r = np.asarray(ratio, dtype=np.float64)[ok]
-    moves = {d: SolvedMove(sub.motor, sub.chain(r, d), s.forces[d], sub.solve(r, d, move.move_time))
+    moves = {d: SolvedMove(sub.motor, sub.chain(r, d), s.forces[d], sub.solve(r, d, move.move_time, tables=True))
              for d in directions(move)}  # fmt: skip
     return ok, moves

@@ -69,6 +69,9 @@ USE_FIXED = True
 baseline of ``benchmarks/bench_axes_engine.py``, same results to the rounding)."""
 _SCALARS = ("k", "switch_time", "stop_time", "peak_speed", "peak_current", "energy_in", "copper_loss")
 """The outputs that must be finite for a move to count (else NO_CONVERGENCE; segment tables may hold inf)."""
+_TABLES = ("accel_speed", "accel_time", "accel_current", "brake_speed", "brake_time", "brake_current", "accel_alpha",
+           "accel_beta", "accel_inertia", "brake_alpha", "brake_beta", "brake_inertia")  # fmt: skip
+"""The regime-segment tables (empty with ``tables=False``)."""
 _BLOCK = 16384  # candidates solved together (bounded memory; 4096 measured slower: per-call overhead)
 
 
@@ -184,6 +187,7 @@ def solve(
     static_friction: ArrayLike = 0.0,
     current_max: ArrayLike | None = None,
     stage_squares: bool = True,
+    tables: bool = True,
 ) -> BangBangResult:
     """Solve the loaded bang-bang move of every candidate.
 
@@ -212,6 +216,10 @@ def solve(
     stage_squares : bool, optional
         Compute ``stage_torque_square`` (about 10 % of a solve); False leaves it 0 (a search that only needs
         ``k`` or the copper loss).
+    tables : bool, optional
+        Compute the regime-segment tables (``accel_*``, ``brake_*``: what the trajectory of one candidate is
+        drawn from); False leaves them empty, of shape ``(0, n)`` (the engine's checks, which read only the
+        scalars and the stage torques).
 
     Returns
     -------
@@ -233,16 +241,18 @@ def solve(
             for a in (c.ratio, c.efficiency, c.back_efficiency, c.inertia, c.torque, c.viscous)]  # fmt: skip
     d = _distinct.distinct([*flat, *(row[j] for row in rows for j in range(st))], n)
     if d is None:
-        return _solve(motor, chain, distance, move_time, k_max, hold, static_friction, i_max_in, stage_squares, n)
+        return _solve(motor, chain, distance, move_time, k_max, hold, static_friction, i_max_in, stage_squares, n,
+                      tables)  # fmt: skip
     first, inverse = d
     f = [a[first] for a in flat]
-    sub = _solve(LinearMotor(*f[:6]), Chain(*(row[:, first] for row in rows)), *f[6:], stage_squares, first.size)
+    sub = _solve(LinearMotor(*f[:6]), Chain(*(row[:, first] for row in rows)), *f[6:], stage_squares, first.size,
+                 tables)  # fmt: skip
     return BangBangResult(**{k: v[..., inverse] for k, v in sub.__dict__.items()})
 
 
 def _solve(motor: LinearMotor, chain: Chain, distance: ArrayLike, move_time: ArrayLike, k_max: ArrayLike,
            hold: ArrayLike, static_friction: ArrayLike, i_max_in: ArrayLike, stage_squares: bool,
-           n: int) -> BangBangResult:  # fmt: skip
+           n: int, tables: bool = True) -> BangBangResult:  # fmt: skip
     """:func:`solve` of all ``n`` candidates (``current_max`` as ``i_max_in``: inf for none)."""
     r = _reflect(motor, chain, n)
     dist, ts, kmax, hld, sfr, i_max = _bcast(n, distance, move_time, k_max, hold, static_friction, i_max_in)
@@ -291,7 +301,7 @@ def _solve(motor: LinearMotor, chain: Chain, distance: ArrayLike, move_time: Arr
             for gi, k_g, ev, fl in groups:
                 jb = ib[gi]
                 part = _finish(rs.take(gi), v_all[jb], r_all[jb], k_g, ev, None if rs.clamp is None else i_max[jb],
-                               stage_squares)  # fmt: skip
+                               stage_squares, tables)  # fmt: skip
                 reasons[jb] |= fl | part.pop("flags")
                 if rs.clamp is not None:  # the floor only where the limit binds (elsewhere it lies below T_s)
                     near = np.flatnonzero((part["clamped_time"] > 0.0) | ((reasons[jb] & CLAMP) != 0))
@@ -352,10 +362,10 @@ def _join(parts: list[dict]) -> dict:
 
 
 def _finish(r: ph.Reflected, v_n: FloatArray, res: FloatArray, k: FloatArray, ev: _root.Eval,
-            i_max: FloatArray | None = None, stage_squares: bool = True) -> dict:  # fmt: skip
+            i_max: FloatArray | None = None, stage_squares: bool = True, tables: bool = True) -> dict:  # fmt: skip
     """Every output at the converged ``k`` from its evaluation ``ev`` (the moments, boundaries, torques);
     ``i_max`` the servo drive's current limit (None: the voltage drive); ``stage_squares``: ``int T_j^2 dt``
-    (else 0)."""
+    (else 0); ``tables``: the segment tables (else empty, ``(0, n)``)."""
     u = k * v_n
     kt = r.stall * res / v_n
     ke = v_n * r.damping / r.stall
@@ -393,11 +403,21 @@ def _finish(r: ph.Reflected, v_n: FloatArray, res: FloatArray, k: FloatArray, ev
             t_b, x_b, _ = ph.eval_tx(ev.p2, w_s)
             back = np.maximum(ke * ii * (x_b - x_a) - res * ii * ii * (t_b - t_a), 0.0)
             returned = returned + np.where(gen, back, 0.0)
-    # boundaries
-    a_w = np.minimum(ev.p1.w, w_s)
-    a_t = np.stack([np.where(wi >= w_s, t1, ph.eval_tx(ev.p1, wi)[0]) for wi in a_w])
-    b_w = np.minimum(ev.p2.w, w_s)[::-1]
-    b_t = np.stack([np.where(wi >= w_s, t1, t1 + t2 - ph.eval_tx(ev.p2, wi)[0]) for wi in b_w])
+    out = {"clamped_time": clamped_time, "line_current": u / res, "emf_slope": ke / res, "flags": ev.flags}
+    if tables:  # the segments' boundaries
+        a_w = np.minimum(ev.p1.w, w_s)
+        a_t = np.stack([np.where(wi >= w_s, t1, ph.eval_tx(ev.p1, wi)[0]) for wi in a_w])
+        b_w = np.minimum(ev.p2.w, w_s)[::-1]
+        b_t = np.stack([np.where(wi >= w_s, t1, t1 + t2 - ph.eval_tx(ev.p2, wi)[0]) for wi in b_w])
+        out.update({
+            "accel_speed": a_w, "accel_time": a_t, "accel_current": np.minimum((u - ke * a_w) / res, i_cap),
+            "brake_speed": b_w, "brake_time": b_t, "brake_current": -np.minimum((u + ke * b_w) / res, i_cap),
+            "accel_alpha": ev.p1.alpha, "accel_beta": ev.p1.beta, "accel_inertia": ev.p1.j_eff,
+            "brake_alpha": ev.p2.alpha[::-1], "brake_beta": ev.p2.beta[::-1], "brake_inertia": ev.p2.j_eff[::-1],
+        })  # fmt: skip
+    else:
+        empty = np.zeros((0, k.shape[0]))
+        out.update(dict.fromkeys(_TABLES, empty))
     # stage torques at both ends of every segment
     peak_st = np.zeros_like(r.nn)
     for p in (ev.p1, ev.p2):
@@ -419,22 +439,7 @@ def _finish(r: ph.Reflected, v_n: FloatArray, res: FloatArray, k: FloatArray, ev
         "peak_stage_torque": peak_st,
         "stage_torque_square": (stage_square_to(ev.p1, w_s, r.nn, ev.lgap) + stage_square_to(ev.p2, w_s, r.nn)
                                 if stage_squares else np.zeros_like(r.nn)),
-        "accel_speed": a_w,
-        "accel_time": a_t,
-        "accel_current": np.minimum((u - ke * a_w) / res, i_cap),
-        "brake_speed": b_w,
-        "brake_time": b_t,
-        "brake_current": -np.minimum((u + ke * b_w) / res, i_cap),
-        "accel_alpha": ev.p1.alpha,
-        "accel_beta": ev.p1.beta,
-        "accel_inertia": ev.p1.j_eff,
-        "brake_alpha": ev.p2.alpha[::-1],
-        "brake_beta": ev.p2.beta[::-1],
-        "brake_inertia": ev.p2.j_eff[::-1],
-        "clamped_time": clamped_time,
-        "line_current": u / res,
-        "emf_slope": ke / res,
-        "flags": ev.flags,
+        **out,
     }
 
 
