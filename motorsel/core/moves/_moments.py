@@ -41,13 +41,19 @@ def lfun(eps: FloatArray, upto: int = 2, log_ome: FloatArray | None = None) -> t
         prev = l1
         any_small = bool(small.any())
         all_small = any_small and bool(small.all())
+        # the series only where it is needed (it costs 32 array operations), and only where eps != 0: at 0 it
+        # is 1 / m exactly (Horner's last step, 0 + 1/m), and most of its entries are 0 (empty segments)
+        where = np.flatnonzero(small & (eps != 0.0)) if any_small else None
         for m in range(2, upto + 1):
             if all_small:
-                cur = _series(es, m)
+                cur = np.full(eps.shape, 1.0 / m)
             else:
                 cur = (prev - 1.0 / (m - 1)) / el
-                if any_small:  # the series only where it is needed (it costs 32 array operations)
-                    cur = np.where(small, _series(es, m), cur)
+                if any_small:
+                    cur = np.where(small, 1.0 / m, cur)
+            if where is not None and where.size:
+                flat = cur.reshape(-1)  # (a new array: a view of it)
+                flat[where] = _series(es.reshape(-1)[where], m)
             out.append(cur)
             prev = cur
     return tuple(out)
