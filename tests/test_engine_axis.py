@@ -70,10 +70,12 @@ def test_no_load_no_loss_is_the_papers_move(rho: float) -> None:
     assert b.peak_torque[fixed] == pytest.approx(a.peak_torque[fixed], rel=1e-11)
     ok = a.feasible & fixed
     assert b.min_move_time[ok] == pytest.approx(a.min_move_time[ok], rel=1e-8)
-    # the free gear's ratio: the least voltage (a parabolic search, then Newton on its slope)
+    # the free gear's ratio: the least voltage (Newton on its slope from the scan, or the safeguarded search);
+    # its voltage as the fixed couplings' (the loaded solver against the closed form agrees to ~1e-12 at the same
+    # ratio, here 4e-13-1.1e-12 with the two searches, their ratios 1.3e-11-1.6e-11 from the paper's)
     free = a.coupling == 0
     assert b.gear_ratio[free] == pytest.approx(a.gear_ratio[free], rel=1e-9)
-    assert b.voltage[free] == pytest.approx(a.voltage[free], rel=1e-12)
+    assert b.voltage[free] == pytest.approx(a.voltage[free], rel=1e-11)
     gh = np.flatnonzero(fixed)
     assert np.array_equal(a.reasons[gh] & ~np.uint32(GEARHEAD_TORQUE), b.reasons[gh] & ~np.uint32(GEARHEAD_TORQUE))
 

@@ -87,3 +87,20 @@ def test_start_at_an_end_stays_only_where_the_objective_rises(bundled_catalog) -
     f0 = ac._objective(sub, np.full(at_end.sum(), move.ratio_min), obj)
     f1 = ac._objective(sub, np.full(at_end.sum(), move.ratio_min * math.exp(h)), obj)
     assert np.all(f1 > f0)
+
+
+@pytest.mark.parametrize("name", ["robot_arm", "vertical_lift", "belt_axis"])
+def test_newton_from_the_scan_finds_the_safeguarded_minimum(name: str, bundled_catalog, monkeypatch) -> None:  # noqa: F811
+    """The fresh search's Newton from the scan's parabola against the safeguarded search alone (scan, Brent's
+    parabolic and golden steps, polish): the same minimum to 1e-8 in ``ln G`` and the objective to 1e-13, for
+    every free gear of the example (interior minima and minima at the end of the range)."""
+    move, s, free = _setup(name, bundled_catalog)
+    newton = ac.free_ratio(s, free, move.objective)
+    monkeypatch.setattr(ac, "SCAN_NEWTON", False)
+    brent = ac.free_ratio(s, free, move.objective)
+    np.testing.assert_allclose(np.log(newton), np.log(brent), rtol=0, atol=1e-8)
+    obj = ac._obj_name(move.objective)
+    f_n, f_b = ac._objective(s.take(free), newton, obj), ac._objective(s.take(free), brent, obj)
+    fin = np.isfinite(f_b)
+    assert np.array_equal(fin, np.isfinite(f_n)) and fin.sum() >= 100
+    np.testing.assert_allclose(f_n[fin], f_b[fin], rtol=1e-13)

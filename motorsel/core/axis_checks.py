@@ -46,6 +46,9 @@ _SCAN = 9  # ratios of the coarse scan of the free gear
 _GOLDEN = 40  # most parabolic / golden-section steps of the free gear's ratio (to a bracket of _RATIO_TOL)
 _RATIO_TOL = 1e-5  # width of the parabolic search's final bracket in ln G (then Newton on the slope)
 _POLISH_H = 3e-5  # central-difference step of that Newton in ln G
+SCAN_NEWTON = True
+"""The free gear: Newton from the scan's parabola first (False: the safeguarded search alone, the reference of
+``tests/test_free_ratio_start.py``)."""
 _START_NEWTON = 4  # most Newton steps from a start (the warm winding's previous pass; then searched afresh)
 _START_STEP = 0.1  # the largest step from a start in ln G (beyond: searched afresh)
 _START_TOL = 1e-5  # a step from a start this small ends it (the fresh search's final bracket)
@@ -212,9 +215,11 @@ def _objective(sub: Sub, ratio: FloatArray, objective: str) -> FloatArray:
 
 
 def free_ratio(s: Setup, idx: np.ndarray, objective: str, start: FloatArray | None = None) -> FloatArray:
-    """The free gear's ratio for candidates ``idx``: a scan of ``ln G``, then successive parabolic interpolation
-    on the best point and its neighbours, safeguarded by golden-section steps (Brent's rule: a parabolic step
-    must land inside the bracket and move less than half the step before last), to a bracket of 1e-7.
+    """The free gear's ratio for candidates ``idx``: a scan of ``ln G``, then Newton on the objective's slope
+    from the vertex of the parabola through the best scan point and its neighbours, within their bracket
+    (:func:`_from_start`); where that is not clean, successive parabolic interpolation on the best point and its
+    neighbours, safeguarded by golden-section steps (Brent's rule: a parabolic step must land inside the bracket
+    and move less than half the step before last), to a bracket of ``_RATIO_TOL``, then :func:`_polish`.
 
     ``start`` (one per candidate, or None): the ratios found for the same candidates at a nearby resistance
     (the warm winding's previous pass).  From each, Newton on the objective's slope (:func:`_from_start`);
@@ -243,6 +248,15 @@ def free_ratio(s: Setup, idx: np.ndarray, objective: str, start: FloatArray | No
     jl, jr = np.maximum(j - 1, 0), np.minimum(j + 1, _SCAN - 1)
     a, b, x = grid[jl], grid[jr], grid[j].copy()
     fa, fb, fx = vals[rows, jl], vals[rows, jr], vals[rows, j].copy()
+    # Newton on the slope from the vertex of the parabola through the best scan point and its neighbours (an
+    # end of the range where that is best), within their bracket; Brent's search where that is not clean
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        den = fa - 2.0 * fx + fb
+        vertex = x + 0.5 * (grid[1] - grid[0]) * (fa - fb) / den
+    inner = (j > 0) & (j < _SCAN - 1)
+    x0 = np.where(inner, np.where(np.isfinite(vertex) & (den > 0.0), vertex, np.nan), x)
+    xs, done = _from_start(s, idx, x0, a0, b0, obj, a, b) if SCAN_NEWTON else (x, np.zeros(n, dtype=bool))
+    fx = np.where(done, np.inf, fx)  # (Brent's search and its polish for the others alone)
     step = np.full(n, b0 - a0)  # the step before last (Brent)
     last = np.full(n, b0 - a0)
     cgold = (3.0 - math.sqrt(5.0)) / 2.0
@@ -273,24 +287,28 @@ def free_ratio(s: Setup, idx: np.ndarray, objective: str, start: FloatArray | No
         fb[act] = np.where(better, np.where(right, flb, flx), np.where(right, fu, flb))
         x[act] = np.where(better, u, xx)
         fx[act] = np.where(better, fu, flx)
-    return np.exp(_polish(sub, x, fx, a, b, a0, b0, obj))
+    return np.exp(np.where(done, xs, _polish(sub, x, fx, a, b, a0, b0, obj)))
 
 
 def _obj_name(objective: str) -> str:
     return "peak" if objective == "peak" else "average" if objective == "average" else "rated"
 
 
-def _from_start(s: Setup, idx: np.ndarray, x0: FloatArray, a0: float, b0: float,
-                obj: str) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
+def _from_start(s: Setup, idx: np.ndarray, x0: FloatArray, a0: float, b0: float, obj: str,
+                lo: FloatArray | float | None = None,
+                hi: FloatArray | float | None = None) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
     """Newton on the objective's slope in ``ln G`` from ``x0``, the slope and curvature from central differences
     of step ``_POLISH_H`` (as :func:`_polish` ends the fresh search), at most ``_START_NEWTON`` steps.  ``(x,
     done)``: ``done`` where a step of at most ``_START_TOL`` was reached (the error after it is of the order of
     its square) with every step clean (finite values, positive curvature, at most ``_START_STEP``, within the
-    range with room for the differences); elsewhere ``x`` is ``x0`` and the caller searches afresh.  A start at
+    range with room for the differences, and within ``[lo, hi]`` where given: a bracket per candidate);
+    elsewhere ``x`` is ``x0`` and the caller searches afresh.  A start at
     an end of the range (where the fresh search leaves a minimum at the end) stays there where the objective
     still rises from it: ``f(end + h) > f(end)`` inward (with the first step's solve)."""
     h = _POLISH_H
     x = x0.copy()
+    lo_c = np.broadcast_to(np.asarray(a0 if lo is None else lo, dtype=np.float64), x.shape)
+    hi_c = np.broadcast_to(np.asarray(b0 if hi is None else hi, dtype=np.float64), x.shape)
     ok = np.isfinite(x) & (x - 2.0 * h > a0) & (x + 2.0 * h < b0)
     end = np.flatnonzero(np.isfinite(x) & ((x == a0) | (x == b0)))
     inward = np.where(x[end] == a0, h, -h)
@@ -314,6 +332,7 @@ def _from_start(s: Setup, idx: np.ndarray, x0: FloatArray, a0: float, b0: float,
             step = -(fp - fm) / (2.0 * h) / curv
         good = np.isfinite(step) & (curv > 0.0) & np.isfinite(fp + fm + fx) & (np.abs(step) <= _START_STEP)
         good &= (xa + step - 2.0 * h > a0) & (xa + step + 2.0 * h < b0)
+        good &= (xa + step >= lo_c[act]) & (xa + step <= hi_c[act])
         x[act] = np.where(good, xa + step, xa)
         fin = good & (np.abs(step) <= _START_TOL)
         done[act[fin]] = True
