@@ -58,7 +58,8 @@ def main() -> None:
     print(f"{'example':16} {'solves':>7} {'fixed/s':>9} {'general/s':>9} {'ratio':>6} {'max |dk|/k':>10} "
           f"{'engine s':>8} {'free s':>7} {'min-T s':>7}")  # fmt: skip
     for name in args.examples:
-        move = selection.as_request(REPO / "data" / "examples" / f"{name}.toml").spec
+        # what `motorsel rank` evaluates: the file's couplings and the free gear (each motor's "ratio needed")
+        move = selection.evaluated_spec(selection.as_request(REPO / "data" / "examples" / f"{name}.toml"))
         res = eng.evaluate(move, catalog)
         built = build(move, catalog)
         s = ac.Setup(move, built)
