@@ -155,14 +155,29 @@ def expm1_minus_x_over_sq(x: ArrayLike) -> FloatArray:
         Same shape as ``x``.
     """
     a = _arr(x)
-    # sum_{k>=0} x^k / (k+2)!, Horner form, 15 terms: truncation below 1e-20 relative for |x| < 0.25.
-    coeffs = [1.0 / float(np.prod(np.arange(1, k + 3, dtype=np.float64))) for k in range(15)]
+    small = np.abs(a) < 0.25
+    if a.ndim and small.any() and not small.all():  # each form only where it is used (elementwise: the same bits)
+        out = np.empty_like(a)
+        out[small] = _em1x2_series(a[small])
+        out[~small] = _em1x2_direct(a[~small])
+        return out
+    return np.where(small, _em1x2_series(a), _em1x2_direct(a))
+
+
+# sum_{k>=0} x^k / (k+2)!, Horner form, 15 terms: truncation below 1e-20 relative for |x| < 0.25.
+_EM1X2 = [1.0 / float(np.prod(np.arange(1, k + 3, dtype=np.float64))) for k in range(15)]
+
+
+def _em1x2_series(a: FloatArray) -> FloatArray:
     series = np.zeros_like(a)
-    for c in reversed(coeffs):
+    for c in reversed(_EM1X2):
         series = series * a + c
+    return series
+
+
+def _em1x2_direct(a: FloatArray) -> FloatArray:
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        direct = (np.expm1(a) - a) / (a * a)
-    return np.where(np.abs(a) < 0.25, series, direct)
+        return (np.expm1(a) - a) / (a * a)
 
 
 def arccosh_exp(x: ArrayLike) -> FloatArray:

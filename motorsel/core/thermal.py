@@ -221,18 +221,22 @@ def periodic_rise(
         rate = np.where(d > 0.0, g_int / d, 0.0)  # P / C_w [K/s]
         offset = np.where(two, 0.0, housing)
         starts = []
+        ends = []  # per mode, over each whole segment: exp(lam d) and (exp(lam d) - 1) / (lam d)
         for lam, cw in ((l1, c1), (l2, c2)):
             x = np.maximum(lam * d, -1e300)
             decay = np.exp(x)
+            eo = expm1_over_x(x)
+            inc = cw * g_int * eo
+            ends.append((decay, eo))
             u = np.zeros(n)
             for k in range(e.shape[0]):
-                u = u * decay[k] + cw * g_int[k] * expm1_over_x(x[k])
+                u = u * decay[k] + inc[k]
             denom = -np.expm1(np.maximum(lam * period, -1e300))
             ripple &= denom > 0.0  # (a cycle too short for a float to resolve: no ripple)
             u0 = np.where(denom > 0.0, u / np.where(denom > 0.0, denom, 1.0), 0.0)
             us = [u0]
             for k in range(e.shape[0] - 1):
-                us.append(us[-1] * decay[k] + cw * g_int[k] * expm1_over_x(x[k]))
+                us.append(us[-1] * decay[k] + inc[k])
             starts.append(np.stack(us))
         seg_mean = offset.copy()[None, :] + np.zeros_like(e)
         peak = np.full(n, -np.inf)
@@ -242,12 +246,18 @@ def periodic_rise(
         ok = (b1 != 0.0) & (ratio > 0.0) & np.isfinite(ratio) & two
         t_star = np.where(ok, np.log(np.where(ok, ratio, 1.0)) / (l1 - l2), 0.0)  # where the slopes cancel
         t_star = np.clip(np.nan_to_num(t_star, nan=0.0, posinf=0.0, neginf=0.0), 0.0, d)
-        for lam, cw, us in ((l1, c1, starts[0]), (l2, c2, starts[1])):
+        for lam, cw, us, (_, eo) in ((l1, c1, starts[0], ends[0]), (l2, c2, starts[1], ends[1])):
             x = np.maximum(lam * d, -1e300)
-            seg_mean = seg_mean + us * expm1_over_x(x) + cw * g_int * expm1_minus_x_over_sq(x)
-        for t in (np.zeros_like(d), t_star, d):
+            seg_mean = seg_mean + us * eo + cw * g_int * expm1_minus_x_over_sq(x)
+        for t in (None, t_star, d):
             val = offset + np.zeros_like(e)
-            for lam, cw, us in ((l1, c1, starts[0]), (l2, c2, starts[1])):
+            for lam, cw, us, (decay, eo) in ((l1, c1, starts[0], ends[0]), (l2, c2, starts[1], ends[1])):
+                if t is None:  # the segment's start: exp(0) = (exp(0) - 1) / 0 = 1 exactly
+                    val = val + us * 1.0 + cw * rate * 0.0 * 1.0
+                    continue
+                if t is d:  # the segment's end: its exponentials as above
+                    val = val + us * decay + cw * rate * t * eo
+                    continue
                 x = np.maximum(lam * t, -1e300)
                 val = val + us * np.exp(x) + cw * rate * t * expm1_over_x(x)
             peak = np.maximum(peak, val.max(axis=0))
