@@ -1,5 +1,5 @@
 """The free gear's search started from a nearby ratio (the warm winding's previous pass) finds the fresh search's
-minimum (:func:`motorsel.core.axis_checks.free_ratio` with ``start``).
+minimum (:func:`motorsel.core.axis_free.free_ratio` with ``start``).
 
 The reference is the fresh search itself (scan, safeguarded parabolic steps, polish) at the same resistance, and
 a dense scan of the objective written here: started from the fresh search's own answer moved by up to a few
@@ -20,6 +20,7 @@ from selection_helpers import bundled_catalog, bundled_db_url  # noqa: F401
 
 from motorsel import selection
 from motorsel.core import axis_checks as ac
+from motorsel.core import axis_free as af
 from motorsel.core.candidates import GEAR, build
 
 REPO = Path(__file__).resolve().parents[1]
@@ -37,36 +38,36 @@ def _setup(name: str, catalog, factor: float = 1.2):
 @pytest.mark.parametrize("name", ["robot_arm", "vertical_lift"])
 def test_started_search_finds_the_fresh_minimum(name: str, bundled_catalog) -> None:  # noqa: F811
     move, s, free = _setup(name, bundled_catalog)
-    fresh = ac.free_ratio(s, free, move.objective)
+    fresh = af.free_ratio(s, free, move.objective)
     a0, b0 = math.log(move.ratio_min), math.log(move.ratio_max)
     x = np.log(fresh)
     inside = np.flatnonzero((x > a0 + 0.05) & (x < b0 - 0.05))
     assert inside.size >= 20, "the example should have interior free-gear minima"
     rng = np.random.default_rng(3)
     shift = rng.uniform(-0.04, 0.04, inside.size)
-    started = ac.free_ratio(s, free[inside], move.objective, start=fresh[inside] * np.exp(shift))
+    started = af.free_ratio(s, free[inside], move.objective, start=fresh[inside] * np.exp(shift))
     np.testing.assert_allclose(np.log(started), x[inside], rtol=0, atol=1e-8)
-    f_fresh = ac._objective(s.take(free[inside]), fresh[inside], ac._obj_name(move.objective))
-    f_start = ac._objective(s.take(free[inside]), started, ac._obj_name(move.objective))
+    f_fresh = af._objective(s.take(free[inside]), fresh[inside], af._obj_name(move.objective))
+    f_start = af._objective(s.take(free[inside]), started, af._obj_name(move.objective))
     np.testing.assert_allclose(f_start, f_fresh, rtol=1e-13)
     # a dense scan around the minimum (written here): nothing below either answer
     grid = np.linspace(-0.02, 0.02, 81)
     for j in range(0, inside.size, max(1, inside.size // 5)):
         i = inside[j]
         g = np.exp(x[i] + grid)
-        vals = ac._objective(s.take(np.repeat(free[i : i + 1], g.size)), g, ac._obj_name(move.objective))
+        vals = af._objective(s.take(np.repeat(free[i : i + 1], g.size)), g, af._obj_name(move.objective))
         assert f_start[j] <= vals.min() * (1.0 + 1e-13)
 
 
 def test_far_or_unusable_start_is_searched_afresh(bundled_catalog) -> None:  # noqa: F811
     move, s, free = _setup("robot_arm", bundled_catalog)
-    fresh = ac.free_ratio(s, free, move.objective)
+    fresh = af.free_ratio(s, free, move.objective)
     a0 = math.log(move.ratio_min)
     # half a decade away, not a number, and a start just inside an end (no room for the differences)
     far = fresh * np.where(np.log(fresh) > 1.0, 0.3, 3.0)
     odd = np.where(np.arange(free.size) % 2 == 0, np.nan, math.exp(a0 + 1e-5))
     for start in (far, odd):
-        again = ac.free_ratio(s, free, move.objective, start=start)
+        again = af.free_ratio(s, free, move.objective, start=start)
         x0 = np.log(start)
         usable = np.isfinite(x0) & (x0 > a0 + 1e-3)
         # where the start was not usable the answer is the fresh search's, bit for bit
@@ -76,16 +77,16 @@ def test_far_or_unusable_start_is_searched_afresh(bundled_catalog) -> None:  # n
 
 def test_start_at_an_end_stays_only_where_the_objective_rises(bundled_catalog) -> None:  # noqa: F811
     move, s, free = _setup("vertical_lift", bundled_catalog)
-    fresh = ac.free_ratio(s, free, move.objective)
+    fresh = af.free_ratio(s, free, move.objective)
     at_end = np.isclose(fresh, move.ratio_min, rtol=0, atol=0)
     assert at_end.sum() >= 50 and (~at_end).sum() >= 3, "the example has minima at the end and inside"
     # every candidate started at the lower end: those whose minimum is the end stay, the others are searched
-    started = ac.free_ratio(s, free, move.objective, start=np.full(free.size, move.ratio_min))
+    started = af.free_ratio(s, free, move.objective, start=np.full(free.size, move.ratio_min))
     assert np.array_equal(started[at_end], fresh[at_end])
     np.testing.assert_allclose(np.log(started[~at_end]), np.log(fresh[~at_end]), rtol=0, atol=1e-8)
-    h, obj, sub = ac._POLISH_H, ac._obj_name(move.objective), s.take(free[at_end])
-    f0 = ac._objective(sub, np.full(at_end.sum(), move.ratio_min), obj)
-    f1 = ac._objective(sub, np.full(at_end.sum(), move.ratio_min * math.exp(h)), obj)
+    h, obj, sub = af._POLISH_H, af._obj_name(move.objective), s.take(free[at_end])
+    f0 = af._objective(sub, np.full(at_end.sum(), move.ratio_min), obj)
+    f1 = af._objective(sub, np.full(at_end.sum(), move.ratio_min * math.exp(h)), obj)
     assert np.all(f1 > f0)
 
 
@@ -95,12 +96,12 @@ def test_newton_from_the_scan_finds_the_safeguarded_minimum(name: str, bundled_c
     parabolic and golden steps, polish): the same minimum to 1e-8 in ``ln G`` and the objective to 1e-13, for
     every free gear of the example (interior minima and minima at the end of the range)."""
     move, s, free = _setup(name, bundled_catalog)
-    newton = ac.free_ratio(s, free, move.objective)
-    monkeypatch.setattr(ac, "SCAN_NEWTON", False)
-    brent = ac.free_ratio(s, free, move.objective)
+    newton = af.free_ratio(s, free, move.objective)
+    monkeypatch.setattr(af, "SCAN_NEWTON", False)
+    brent = af.free_ratio(s, free, move.objective)
     np.testing.assert_allclose(np.log(newton), np.log(brent), rtol=0, atol=1e-8)
-    obj = ac._obj_name(move.objective)
-    f_n, f_b = ac._objective(s.take(free), newton, obj), ac._objective(s.take(free), brent, obj)
+    obj = af._obj_name(move.objective)
+    f_n, f_b = af._objective(s.take(free), newton, obj), af._objective(s.take(free), brent, obj)
     fin = np.isfinite(f_b)
     assert np.array_equal(fin, np.isfinite(f_n)) and fin.sum() >= 100
     np.testing.assert_allclose(f_n[fin], f_b[fin], rtol=1e-13)

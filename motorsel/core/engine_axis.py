@@ -38,8 +38,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from motorsel.core import axis_profile, cycle, optimum, theory
-from motorsel.core.axis_checks import Setup, checks, directions, free_ratio, shortest
+from motorsel.core.axis_checks import Setup, checks, directions, shortest
 from motorsel.core.axis_fastest import fastest_ratio
+from motorsel.core.axis_free import free_ratio
 from motorsel.core.axis_rho import auto_rho
 from motorsel.core.candidates import GEAR, Built, build
 from motorsel.core.catalog_arrays import CatalogArrays
@@ -111,7 +112,7 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
     (one per candidate built): the free gears' ratios already found at these resistance factors (the
     warm winding's last light pass), taken instead of searching again (the search is elementwise: the same
     bits); ``ratio_start`` (likewise): the ratios found at a nearby resistance (the warm winding's previous
-    pass), each free gear's search started from its own (:func:`motorsel.core.axis_checks.free_ratio`; not for
+    pass), each free gear's search started from its own (:func:`motorsel.core.axis_free.free_ratio`; not for
     the ``time`` objective, whose ratio is not the search's)."""
     ax = move.axis
     assert ax is not None
