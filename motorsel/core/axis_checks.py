@@ -116,10 +116,11 @@ class Sub:
             mechanism_inertia=ax.mechanism_inertia + (leg.load_inertia if linear else 0.0),
         )
 
-    def solve(self, ratio: FloatArray, direction: str, move_time: FloatArray | float,
-              stage_squares: bool = True, tables: bool = False) -> bangbang.BangBangResult:  # fmt: skip
-        """The move ``direction`` of each candidate at ``ratio``; ``stage_squares`` and ``tables`` (the segment
-        tables, which only a trajectory needs: empty here unless asked) as for :func:`bangbang.solve`."""
+    def solve(self, ratio: FloatArray, direction: str, move_time: FloatArray | float, stage_squares: bool = True,
+              tables: bool = False, floor: bool = True) -> bangbang.BangBangResult:  # fmt: skip
+        """The move ``direction`` of each candidate at ``ratio``; ``stage_squares``, ``tables`` (the segment
+        tables, which only a trajectory needs: empty here unless asked) and ``floor`` as for
+        :func:`bangbang.solve`."""
         f, leg = self.s.forces[direction], self.s.legs[direction]
         move_time = leg_time(leg, self.s.move, move_time)
         if self.s.profile is not None:
@@ -127,28 +128,31 @@ class Sub:
                                       move_time, f.hold, f.static_friction)  # type: ignore[return-value]
         return bangbang.solve(self.motor, self.chain(ratio, direction), leg.distance, move_time,
                               k_max=self.k_max, hold=f.hold, static_friction=f.static_friction,
-                              current_max=self.i_max, stage_squares=stage_squares, tables=tables)  # fmt: skip
+                              current_max=self.i_max, stage_squares=stage_squares, tables=tables,
+                              floor=floor)  # fmt: skip
 
     def solve_all(self, ratio: FloatArray, move_time: FloatArray | float,
-                  stage_squares: bool = True) -> dict[str, bangbang.BangBangResult]:  # fmt: skip
+                  search: bool = False) -> dict[str, bangbang.BangBangResult]:  # fmt: skip
         """Every direction's move at ``ratio``; the two of ``direction = "both"`` in one solve (the candidates
         side by side, each with its direction's load: per candidate the solver's result does not depend on
         what it is solved with), then split; a cycle's moves likewise, each distinct move once (the six equal
-        steps of an indexing table are one solve).  ``stage_squares`` as for :func:`bangbang.solve`."""
+        steps of an indexing table are one solve).  ``search``: only what the free gear's search reads (``k``,
+        the peak current, the copper loss, the reasons): without the stage torques' squares and the servo
+        drive's ``clamp_floor`` (``stage_squares`` and ``floor`` of :func:`bangbang.solve`)."""
         names = directions(self.s.move)
         first = {}  # each distinct move -> the name of its first occurrence
         for d in names:
             first.setdefault(self.s.legs[d].key, d)
         dirs = tuple(first.values())
         if len(dirs) < len(names):
-            res = self._solve_distinct(dirs, ratio, move_time, stage_squares)
+            res = self._solve_distinct(dirs, ratio, move_time, not search)
             return {d: res[first[self.s.legs[d].key]] for d in names}
-        return self._solve_distinct(dirs, ratio, move_time, stage_squares)
+        return self._solve_distinct(dirs, ratio, move_time, not search)
 
     def _solve_distinct(self, dirs: tuple[str, ...], ratio: FloatArray, move_time: FloatArray | float,
-                        stage_squares: bool) -> dict[str, bangbang.BangBangResult]:  # fmt: skip
+                        full: bool) -> dict[str, bangbang.BangBangResult]:  # fmt: skip
         if len(dirs) == 1 or self.s.profile is not None:
-            return {d: self.solve(ratio, d, move_time, stage_squares) for d in dirs}
+            return {d: self.solve(ratio, d, move_time, stage_squares=full, floor=full) for d in dirs}
         n = self.idx.size
         fs = [self.s.forces[d] for d in dirs]
         ls = [self.s.legs[d] for d in dirs]
@@ -179,7 +183,7 @@ class Sub:
                              hold=stack([f.hold for f in fs]),
                              static_friction=stack([f.static_friction for f in fs]),
                              current_max=None if self.i_max is None else stack([self.i_max] * k),
-                             stage_squares=stage_squares, tables=False)  # fmt: skip
+                             stage_squares=full, tables=False, floor=full)  # fmt: skip
         return {d: _half(res, i * n, (i + 1) * n) for i, d in enumerate(dirs)}
 
 

@@ -31,7 +31,7 @@ def _objective(sub: Sub, ratio: FloatArray, objective: str) -> FloatArray:
     """The quantity the free gear minimises, the worse of the directions (inf where the move fails)."""
     worst = np.zeros(ratio.shape)
     total = bool(sub.s.move.cycle) and objective == "average"  # a cycle's heat: every move's
-    for r in sub.solve_all(ratio, sub.s.move.move_time, stage_squares=False).values():  # k, copper loss only
+    for r in sub.solve_all(ratio, sub.s.move.move_time, search=True).values():  # k, copper loss only
         if objective == "peak":
             value = r.k * sub.motor.nominal_voltage * r.peak_current
         elif objective == "average":

@@ -188,6 +188,7 @@ def solve(
     current_max: ArrayLike | None = None,
     stage_squares: bool = True,
     tables: bool = True,
+    floor: bool = True,
 ) -> BangBangResult:
     """Solve the loaded bang-bang move of every candidate.
 
@@ -220,6 +221,10 @@ def solve(
         Compute the regime-segment tables (``accel_*``, ``brake_*``: what the trajectory of one candidate is
         drawn from); False leaves them empty, of shape ``(0, n)`` (the engine's checks, which read only the
         scalars and the stage torques).
+    floor : bool, optional
+        Compute ``clamp_floor`` (the servo drive's move at its current limit throughout: a few more solves of
+        the candidates the limit binds); False leaves it 0 (a search that only needs ``k`` or the copper loss;
+        no reason bit depends on it).
 
     Returns
     -------
@@ -242,17 +247,17 @@ def solve(
     d = _distinct.distinct([*flat, *(row[j] for row in rows for j in range(st))], n)
     if d is None:
         return _solve(motor, chain, distance, move_time, k_max, hold, static_friction, i_max_in, stage_squares, n,
-                      tables)  # fmt: skip
+                      tables, floor)  # fmt: skip
     first, inverse = d
     f = [a[first] for a in flat]
     sub = _solve(LinearMotor(*f[:6]), Chain(*(row[:, first] for row in rows)), *f[6:], stage_squares, first.size,
-                 tables)  # fmt: skip
+                 tables, floor)  # fmt: skip
     return BangBangResult(**{k: v[..., inverse] for k, v in sub.__dict__.items()})
 
 
 def _solve(motor: LinearMotor, chain: Chain, distance: ArrayLike, move_time: ArrayLike, k_max: ArrayLike,
            hold: ArrayLike, static_friction: ArrayLike, i_max_in: ArrayLike, stage_squares: bool,
-           n: int, tables: bool = True) -> BangBangResult:  # fmt: skip
+           n: int, tables: bool = True, with_floor: bool = True) -> BangBangResult:  # fmt: skip
     """:func:`solve` of all ``n`` candidates (``current_max`` as ``i_max_in``: inf for none)."""
     r = _reflect(motor, chain, n)
     dist, ts, kmax, hld, sfr, i_max = _bcast(n, distance, move_time, k_max, hold, static_friction, i_max_in)
@@ -303,7 +308,7 @@ def _solve(motor: LinearMotor, chain: Chain, distance: ArrayLike, move_time: Arr
                 part = _finish(rs.take(gi), v_all[jb], r_all[jb], k_g, ev, None if rs.clamp is None else i_max[jb],
                                stage_squares, tables)  # fmt: skip
                 reasons[jb] |= fl | part.pop("flags")
-                if rs.clamp is not None:  # the floor only where the limit binds (elsewhere it lies below T_s)
+                if rs.clamp is not None and with_floor:  # where the limit binds (elsewhere it lies below T_s)
                     near = np.flatnonzero((part["clamped_time"] > 0.0) | ((reasons[jb] & CLAMP) != 0))
                     if near.size:
                         floor[jb[near]] = _root.clamp_floor(rs.take(gi[near]), x_motor[jb[near]], k_min_s[gi[near]],
