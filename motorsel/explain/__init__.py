@@ -31,7 +31,7 @@ from motorsel.core import engine as eng
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.errors import InputError
 from motorsel.explain import plane
-from motorsel.explain.axis import AXIS_ASSUMPTIONS, axis_parts
+from motorsel.explain.axis import AXIS_ASSUMPTIONS, PROFILE_ASSUMPTION, axis_parts
 from motorsel.explain.compare import compare
 from motorsel.explain.curves import (
     fig3_position,
@@ -416,13 +416,22 @@ def _explain_axis(
         general={},
         direct={},
         curves=parts["curves"],
-        assumptions=(*AXIS_ASSUMPTIONS[:-1], CYCLE_ASSUMPTION) if cspec.cycle else AXIS_ASSUMPTIONS,
+        assumptions=_axis_assumptions(cspec),
         notes=notes,
         axis=parts["axis"],
         profiles=compare(cspec, one, res),
         operating_points=points,
         cycle=parts["cycle"],
     )
+
+
+def _axis_assumptions(spec: eng.MoveSpec) -> tuple[str, ...]:
+    """:data:`AXIS_ASSUMPTIONS` for ``spec``: a cycle's thermal wording; a prescribed profile's drive."""
+    out = [*AXIS_ASSUMPTIONS[:-1], CYCLE_ASSUMPTION if spec.cycle else AXIS_ASSUMPTIONS[-1]]
+    if spec.profile != "optimal":  # the drive sentence (the bang-bang move's) is the profile's
+        i = next(i for i, a in enumerate(out) if a.startswith("The drive applies full voltage"))
+        out[i] = PROFILE_ASSUMPTION.format(kind=spec.profile)
+    return tuple(out)
 
 
 def _required_ratio(spec: eng.MoveSpec, one: CatalogArrays) -> float:

@@ -52,6 +52,18 @@ NOT_SHOWN_CYCLE = (
     "lossless inertia and is not shown."
 )
 
+PROFILE_ASSUMPTION = (
+    "The axis follows the prescribed {kind} profile (docs/profiles.md): a current-controlled drive gives the torque "
+    "the path needs at every instant, within the supply voltage and the current limit at every point of it; after "
+    "the move the motor holds the load against gravity."
+)
+
+PROFILE_NOT_SHOWN = (
+    "This move file prescribes a {kind} profile: the numbers and limits above are the profile's (as ranked), but "
+    "explain draws and tabulates the time-optimal move only; without [profile] it shows that move, its pictures and "
+    "its comparison with a trapezoid and a triangle."
+)
+
 _LINEAR_UNITS = {"position": "m", "speed": "m/s", "force": "N"}
 _ROTARY_UNITS = {"position": "rad", "speed": "rad/s", "force": "N*m"}
 
@@ -166,6 +178,9 @@ def axis_parts(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult, ca
                 "peak_linear_speed", "holding_current", "energy_returned", "energy_in", "load_share"):  # fmt: skip
         axis[key] = cand[key]
     notes = [NOT_SHOWN_CYCLE if spec.cycle else NOT_SHOWN]
+    if spec.profile != "optimal":  # the engine's numbers are the profile's; its curves are not drawn (yet)
+        notes = [PROFILE_NOT_SHOWN.format(kind=spec.profile)]
+        return {"derived": derived, "phases": {}, "axis": axis, "curves": {}, "notes": notes, "cycle": {}}
     if valid.size == 0:
         notes.append("The catalogue data of this candidate are not physical: there is no move to show.")
         return {"derived": derived, "phases": {}, "axis": axis, "curves": {}, "notes": notes, "cycle": {}}
@@ -208,4 +223,4 @@ def axis_parts(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult, ca
     return {"derived": derived, "phases": phases, "axis": axis, "curves": curves, "notes": notes, "cycle": cyc}
 
 
-__all__ = ["AXIS_ASSUMPTIONS", "NOT_SHOWN", "NOT_SHOWN_CYCLE", "axis_parts"]
+__all__ = ["AXIS_ASSUMPTIONS", "NOT_SHOWN", "NOT_SHOWN_CYCLE", "PROFILE_ASSUMPTION", "PROFILE_NOT_SHOWN", "axis_parts"]

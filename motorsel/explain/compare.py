@@ -68,7 +68,9 @@ def compare(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult) -> di
     way it goes).  Each row has ``voltage`` [V], ``peak_current`` [A], ``peak_torque`` and ``rms_torque``
     [N m, motor], ``peak_speed`` [rad/s, motor], ``energy_drawn`` and ``copper_loss`` [J] and ``shortest``
     [s] (None where the move cannot be made within the supply; None for any value that is not finite).
-    Empty where the candidate has no move."""
+    Empty where the candidate has no move, and for a prescribed profile (the candidate's move is that one)."""
+    if spec.profile != "optimal":  # the candidate's move is the prescribed one (explain says so)
+        return {}
     aspec = eng.as_axis(spec)
     valid, moves = solved_moves(aspec, one, res.gear_ratio, res.rho, eng.resistance_factor(res, one))
     if valid.size == 0:

@@ -355,7 +355,10 @@ def _figure_set(ex: Explanation) -> tuple[dict, tuple[str, ...]]:
             from motorsel.plots import explain_cycle_figs as cycle_figs
 
             return {**axis_figs.FIGURES, **cycle_figs.FIGURES}, axis_figs.NAMES + cycle_figs.NAMES
-        return axis_figs.FIGURES, axis_figs.NAMES if ex.curves else ()
+        if ex.curves:
+            return axis_figs.FIGURES, axis_figs.NAMES
+        # a prescribed profile (its move is not drawn): the limits' utilisation alone; no move at all: nothing
+        return axis_figs.FIGURES, ("utilisation",) if ex.move.profile != "optimal" and ex.limits else ()
     return FIGURES, NAMES
 
 
@@ -407,7 +410,9 @@ def plot_explanation(
     d = check_out_dir(out, create=True)
     figures, names = _figure_set(ex)
     written = []
-    for n, name in enumerate(names, start=1):
+    order = list(figures)  # each picture keeps its number in the full set (explain_3_utilisation of an axis)
+    for name in names:
+        n = order.index(name) + 1
         fig = figures[name](ex)
         for fmt in formats:
             written.append(_save(fig, d / f"explain_{n}_{name}.{fmt}"))

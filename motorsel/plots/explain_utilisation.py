@@ -91,8 +91,8 @@ def figure_utilisation(ex: Explanation) -> Figure:
     if named:
         ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=len(named), fontsize=8, frameon=False)
     mo = ex.motor
-    fig.suptitle(f"Limits in per cent\n{plain(mo['vendor'])} {plain(mo['part_number'])}, {ex.move.drive_mode} drive",
-                 fontsize=10)  # fmt: skip
+    how = f"{ex.move.drive_mode} drive" if ex.move.profile == "optimal" else f"prescribed {ex.move.profile} profile"
+    fig.suptitle(f"Limits in per cent\n{plain(mo['vendor'])} {plain(mo['part_number'])}, {how}", fontsize=10)
     return fig
 
 
