@@ -18,8 +18,9 @@ from motorsel.cli import app
 REPO = Path(__file__).resolve().parents[1]
 runner = CliRunner()
 
-#: (example, motor explained: its rank #1 or a ranked motor of the example, vendor maxon)
-CASES = [("ball_screw_axis", "272765"), ("cycle_pick_and_place", "283873")]
+#: (example, motor explained: a ranked motor of the example, vendor maxon); pick_and_place has no [mechanism] (the
+#: paper's bare inertia, explained as a plain axis, as its servo drive is)
+CASES = [("ball_screw_axis", "272765"), ("cycle_pick_and_place", "283873"), ("pick_and_place", "283833")]
 
 
 def _with_profile(tmp_path: Path, name: str) -> Path:

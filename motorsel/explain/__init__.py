@@ -290,7 +290,8 @@ def explain(
             raise InputError("--gearhead needs a vendor and a part number, e.g. --gearhead maxon 203115")
         pi = find_pair(arrays, mi, coupling.gearhead_vendor, coupling.gearhead_part_number)
 
-    if request.spec.drive_mode == "servo":  # the servo move is the loaded solver's (the paper's as a plain axis)
+    if request.spec.drive_mode == "servo" or request.spec.profile != "optimal":
+        # the servo move and a prescribed profile are the loaded engine's (the paper's move as a plain axis)
         request = dataclasses.replace(request, spec=eng.as_axis(request.spec))
     spec = engine_spec(request)  # ("auto" sized for the margin)
     request = dataclasses.replace(request, spec=spec)

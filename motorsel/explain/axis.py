@@ -59,7 +59,7 @@ PROFILE_ASSUMPTION = (
 )
 
 PROFILE_NOT_SHOWN = (
-    "This move file prescribes a {kind} profile: the numbers and limits above are the profile's (as ranked), but "
+    "This move file prescribes {a} {kind} profile: the numbers and limits above are the profile's (as ranked), but "
     "explain draws and tabulates the time-optimal move only; without [profile] it shows that move, its pictures and "
     "its comparison with a trapezoid and a triangle."
 )
@@ -179,7 +179,7 @@ def axis_parts(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult, ca
         axis[key] = cand[key]
     notes = [NOT_SHOWN_CYCLE if spec.cycle else NOT_SHOWN]
     if spec.profile != "optimal":  # the engine's numbers are the profile's; its curves are not drawn (yet)
-        notes = [PROFILE_NOT_SHOWN.format(kind=spec.profile)]
+        notes = [PROFILE_NOT_SHOWN.format(a="an" if spec.profile == "s-curve" else "a", kind=spec.profile)]
         return {"derived": derived, "phases": {}, "axis": axis, "curves": {}, "notes": notes, "cycle": {}}
     if valid.size == 0:
         notes.append("The catalogue data of this candidate are not physical: there is no move to show.")
