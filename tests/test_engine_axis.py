@@ -70,12 +70,18 @@ def test_no_load_no_loss_is_the_papers_move(rho: float) -> None:
     assert b.peak_torque[fixed] == pytest.approx(a.peak_torque[fixed], rel=1e-11)
     ok = a.feasible & fixed
     assert b.min_move_time[ok] == pytest.approx(a.min_move_time[ok], rel=1e-8)
-    # the free gear's ratio: the least voltage (Newton on its slope from the scan, or the safeguarded search);
-    # its voltage as the fixed couplings' (the loaded solver against the closed form agrees to ~1e-12 at the same
-    # ratio, here 4e-13-1.1e-12 with the two searches, their ratios 1.3e-11-1.6e-11 from the paper's)
+    # the free gear's ratio: the least voltage (Newton on its slope from the scan, or the safeguarded search; both
+    # place it to ~2e-11 in ln G). At a given winding the voltage is flat there (the fixed-temperature case below:
+    # 4e-16); here the winding's temperature follows the cycle's heat, which is not flat in the ratio, so the
+    # voltage moves with the ratio at first order: 1.0e-12 with a ratio 1.6e-11 from the paper's
     free = a.coupling == 0
     assert b.gear_ratio[free] == pytest.approx(a.gear_ratio[free], rel=1e-9)
     assert b.voltage[free] == pytest.approx(a.voltage[free], rel=1e-11)
+    hot = {"winding_temperature": 373.15}
+    a_t = evaluate(dataclasses.replace(paper, **hot), CAT)
+    b_t = evaluate(dataclasses.replace(paper, axis=AxisSpec(gear_losses=False), **hot), CAT)
+    assert b_t.gear_ratio[free] == pytest.approx(a_t.gear_ratio[free], rel=1e-9)
+    assert b_t.voltage[free] == pytest.approx(a_t.voltage[free], rel=1e-14)
     gh = np.flatnonzero(fixed)
     assert np.array_equal(a.reasons[gh] & ~np.uint32(GEARHEAD_TORQUE), b.reasons[gh] & ~np.uint32(GEARHEAD_TORQUE))
 

@@ -126,9 +126,12 @@ def test_servo_without_a_binding_limit_is_the_paper() -> None:
     volt = evaluate(MOVE, cat)
     servo = evaluate(dataclasses.replace(MOVE, drive_mode="servo", current_max=1e6), cat)
     np.testing.assert_array_equal(volt.reasons, servo.reasons)
-    # measured: voltage 7e-16; the free gear's ratio 2e-11 (its search), peak current 5e-12, min_move_time 3e-10
-    # (the shortest move's Illinois stops at 1e-10 in ln T)
-    np.testing.assert_allclose(servo.voltage, volt.voltage, rtol=1e-12)
+    # measured: voltage 1.0e-12 (the free gear's: at the warm winding it moves with the ratio at first order, see
+    # tests/test_engine_axis.py; the fixed couplings' 4e-16); the free gear's ratio 2e-11 (its search), peak
+    # current 5e-12, min_move_time 3e-10 (the shortest move's Illinois stops at 1e-10 in ln T)
+    fixed = volt.coupling != 0
+    np.testing.assert_allclose(servo.voltage[fixed], volt.voltage[fixed], rtol=1e-14)
+    np.testing.assert_allclose(servo.voltage, volt.voltage, rtol=1e-11)
     np.testing.assert_allclose(servo.gear_ratio, volt.gear_ratio, rtol=1e-9)
     np.testing.assert_allclose(servo.peak_current, volt.peak_current, rtol=1e-10)
     np.testing.assert_allclose(servo.min_move_time, volt.min_move_time, rtol=1e-9)
