@@ -320,7 +320,9 @@ def _illinois(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: Flo
     side = np.zeros(lo.shape, dtype=np.int8)
     act = np.arange(lo.shape[0])
     for _ in range(_BISECT):
-        act = act[((hi[act] - lo[act]) > width) & ~((f_hi[act] >= 0.0) & (f_hi[act] <= 1e-13))]
+        # (a passing end whose headroom is zero to its rounding, of either sign: the boundary itself; bisecting
+        # on would only try failing points below it)
+        act = act[((hi[act] - lo[act]) > width) & ~(np.abs(f_hi[act]) <= 1e-13)]
         if act.size == 0:
             break
         lw, h, fl, fh = lo[act], hi[act], f_lo[act], f_hi[act]
