@@ -65,10 +65,12 @@ def test_far_or_unusable_start_is_searched_afresh(bundled_catalog) -> None:  # n
     a0 = math.log(move.ratio_min)
     # half a decade away, not a number, and a start just inside an end (no room for the differences)
     far = fresh * np.where(np.log(fresh) > 1.0, 0.3, 3.0)
-    odd = np.where(np.arange(free.size) % 2 == 0, np.nan, math.exp(a0 + 1e-5))
+    odd = np.where(np.arange(free.size) % 3 == 0, np.nan, math.exp(a0 + 1e-5))
+    odd = np.where(np.arange(free.size) % 3 == 1, 0.0, odd)  # (no ratio at all: no warning, searched afresh)
     for start in (far, odd):
         again = af.free_ratio(s, free, move.objective, start=start)
-        x0 = np.log(start)
+        with np.errstate(divide="ignore"):
+            x0 = np.log(start)
         usable = np.isfinite(x0) & (x0 > a0 + 1e-3)
         # where the start was not usable the answer is the fresh search's, bit for bit
         assert np.array_equal(again[~usable], fresh[~usable])

@@ -62,7 +62,9 @@ def free_ratio(s: Setup, idx: np.ndarray, objective: str, start: FloatArray | No
     if a0 == b0:
         return np.full(n, move.ratio_min)
     if start is not None:
-        x, done = _from_start(s, idx, np.log(np.asarray(start, dtype=np.float64)), a0, b0, _obj_name(objective))
+        with np.errstate(divide="ignore", invalid="ignore"):  # (a start <= 0 or nan is not usable: searched afresh)
+            x0 = np.log(np.asarray(start, dtype=np.float64))
+        x, done = _from_start(s, idx, x0, a0, b0, _obj_name(objective))
         rest = np.flatnonzero(~done)
         if rest.size:
             x[rest] = np.log(free_ratio(s, idx[rest], objective))
