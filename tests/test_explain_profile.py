@@ -1,7 +1,9 @@
 """``explain`` of a move file with a prescribed profile (``[profile] kind = "trapezoid"``): it explains the row
-``rank`` gave (the profile's numbers and limits), says that it draws the time-optimal move only, and writes the
-one picture that does not draw a move (the limits' utilisation).  Until this test it stopped with a traceback
-(``'ProfileMove' object has no attribute 'stop_time'``) for every such file, one move or a cycle.
+``rank`` gave (the profile's numbers and limits) and shows the prescribed move itself -- its table (accelerate,
+cruise, decelerate), pictures 1-3 and, for a cycle, 4-5 -- sampled from the profile
+(:mod:`motorsel.core.moves.profile_path`, checked against the engine's exact integrals in
+``tests/test_profile_path.py``).  Until 2026-12-21 it stopped with a traceback (``'ProfileMove' object has no
+attribute 'stop_time'``) for every such file.
 """
 
 from __future__ import annotations
@@ -37,8 +39,9 @@ def test_explain_of_a_prescribed_profile(tmp_path: Path, bundled_db_url: str, na
     args = ["explain", "maxon", part, str(path), "--db", bundled_db_url]
     data = json.loads(runner.invoke(app, [*args, "--json"]).output)
     assert data["move"]["profile"] == "trapezoid"
-    assert data["profiles"] == {} and data["curves"] == {} and data["phases"] == {}
-    assert any("prescribes a trapezoid profile" in n for n in data["notes"])
+    assert data["profiles"] == {}  # (the comparison is the optimal move's: explain without [profile] shows it)
+    assert set(data["curves"]) >= {"move", "speed_torque"}
+    assert any("prescribes the trapezoid profile" in n for n in data["notes"])
     assert any(a.startswith("The axis follows the prescribed trapezoid profile") for a in data["assumptions"])
     assert not any(a.startswith("The drive applies full voltage") for a in data["assumptions"])
     # the numbers are the ranking's row for the same file (the profile's move)
@@ -48,11 +51,26 @@ def test_explain_of_a_prescribed_profile(tmp_path: Path, bundled_db_url: str, na
                and c.get("gearhead_part_number") == data["candidate"].get("gearhead_part_number"))  # fmt: skip
     for key in ("voltage", "peak_current", "rms_torque"):
         assert data["candidate"][key] == pytest.approx(row[key], rel=1e-12), key
+    # each move: a 1/3 trapezoid covers a quarter of the distance accelerating, half cruising, a quarter
+    # decelerating (peak speed 1.5 d / T: the vendor formula); its peak current is the engine's
+    assert len(data["phases"]) == (2 if name.startswith("cycle") else 1)
+    for d, ph in data["phases"].items():
+        assert ph["profile"] == "trapezoid"
+        dist = ph["accelerate"]["distance"] + ph["cruise"]["distance"] + ph["brake"]["distance"]
+        assert ph["accelerate"]["distance"] == pytest.approx(dist / 4, rel=1e-9)
+        assert ph["cruise"]["distance"] == pytest.approx(dist / 2, rel=1e-9)
+        assert ph["accel_end"] == pytest.approx(ph["stop_time"] / 3, rel=1e-12)
+        assert ph["peak_load_speed"] == pytest.approx(1.5 * dist / ph["stop_time"], rel=1e-9)
+        curve = data["curves"]["move"]["directions"][d]
+        assert max(abs(v) for v in curve["current"]) == pytest.approx(ph["peak_current"], rel=1e-12)
     text = runner.invoke(app, args, env={"COLUMNS": "120"})
     assert text.exit_code == 0 and "Traceback" not in text.output
-    assert "prescribes a trapezoid profile" in text.output
-    assert "against prescribed profiles" not in text.output  # (the comparison is the optimal move's)
+    assert "(the prescribed trapezoid profile)" in text.output and "cruise" in text.output
+    assert "against prescribed profiles" not in text.output
     out = tmp_path / "pictures"
     pics = runner.invoke(app, [*args, "--out", str(out)])
     assert pics.exit_code == 0, pics.output
-    assert sorted(p.name for p in out.iterdir()) == ["explain_3_utilisation.png", "explain_3_utilisation.svg"]
+    names = {"explain_1_move", "explain_2_speed_torque", "explain_3_utilisation"}
+    if name.startswith("cycle"):
+        names |= {"explain_4_cycle", "explain_5_energy"}
+    assert sorted(p.name for p in out.iterdir()) == sorted(f"{n}.{x}" for n in names for x in ("png", "svg"))

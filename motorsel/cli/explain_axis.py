@@ -116,7 +116,9 @@ def _move_table(ex: Explanation) -> Any:
     pos = u["pos"]
     dirs = list(ex.phases)
     names = " and ".join(dirs) if len(dirs) < 3 else ", ".join(dirs[:-1]) + " and " + dirs[-1]
-    title = ("The moves " if ex.cycle else "The move ") + names + " (time-optimal: +U, then −U)"
+    prescribed = ex.move.profile != "optimal"
+    how = f" (the prescribed {ex.move.profile} profile)" if prescribed else " (time-optimal: +U, then −U)"
+    title = ("The moves " if ex.cycle else "The move ") + names + how
     t = Table(title=title, title_justify="left", pad_edge=False)
     t.add_column("")
     for d in dirs:
@@ -126,9 +128,16 @@ def _move_table(ex: Explanation) -> Any:
     def row(label: str, fn: Any) -> None:
         rows.append((label, [fn(ex.phases[d]) for d in dirs]))
 
-    row("supply voltage ±U", lambda p: f"{_g(p['voltage'])} V (k = {p['voltage_scale']:.3g})")
-    row("accelerate (+U)", lambda p: f"0 → {_g(p['switch_time'] * 1e3)} ms, {_q(p['accelerate']['distance'], pos)}")
-    row("brake (−U)", lambda p: f"→ {_g(p['stop_time'] * 1e3)} ms, {_q(p['brake']['distance'], pos)}")
+    if prescribed:  # the largest voltage the path needs; accelerate, cruise, decelerate
+        row("supply voltage needed (peak)", lambda p: f"{_g(p['voltage'])} V (k = {p['voltage_scale']:.3g})")
+        row("accelerate", lambda p: f"0 → {_g(p['accel_end'] * 1e3)} ms, {_q(p['accelerate']['distance'], pos)}")
+        row("cruise", lambda p: f"→ {_g(p['switch_time'] * 1e3)} ms, {_q(p['cruise']['distance'], pos)}")
+        row("decelerate", lambda p: f"→ {_g(p['stop_time'] * 1e3)} ms, {_q(p['brake']['distance'], pos)}")
+    else:
+        row("supply voltage ±U", lambda p: f"{_g(p['voltage'])} V (k = {p['voltage_scale']:.3g})")
+        row("accelerate (+U)",
+            lambda p: f"0 → {_g(p['switch_time'] * 1e3)} ms, {_q(p['accelerate']['distance'], pos)}")  # fmt: skip
+        row("brake (−U)", lambda p: f"→ {_g(p['stop_time'] * 1e3)} ms, {_q(p['brake']['distance'], pos)}")
     row("peak speed at the load", lambda p: _q(p["peak_load_speed"], u["speed"]))
     row("peak motor speed", lambda p: f"{_g(p['peak_motor_speed'] * _RPM)} rpm")
     row("peak current", lambda p: f"{_g(p['peak_current'])} A")
@@ -136,7 +145,7 @@ def _move_table(ex: Explanation) -> Any:
     row(f"constant {word} at the load", lambda p: _q(p["load_force"], u["force"]))
     row(f"peak {word} on the load", lambda p: _q(p["peak_force"], u["force"]))
     row("load torque at the motor, moving", lambda p: _mnm(p["running_torque_at_start"]))
-    for name, ing in (("accelerate", "accelerating"), ("brake", "braking")):
+    for name, ing in (("accelerate", "accelerating"), ("brake", "decelerating" if prescribed else "braking")):
         row(f"mean motor torque while {ing}", lambda p, n=name: _mnm(p[n]["torque"]))
         row(f"  of it to the load / to {name}",
             lambda p, n=name: f"{_g(p[n]['load_torque'] * 1e3)} / {_g(p[n]['inertia_torque'] * 1e3)} mN·m")  # fmt: skip

@@ -16,11 +16,14 @@ import numpy as np
 
 from motorsel.core import engine as eng
 from motorsel.core.catalog_arrays import CatalogArrays
+from motorsel.core.cycle import legs
 from motorsel.core.engine_axis import SolvedMove, solved_moves
 from motorsel.core.moves import bangbang
-from motorsel.core.moves.trajectory import phase_means, running_torque, sample, sample_times
-from motorsel.core.transmission import Chain
+from motorsel.core.moves.trajectory import phase_means, sample, sample_times
 from motorsel.explain.cycle import cycle_parts
+from motorsel.explain.move_numbers import plane as speed_torque
+from motorsel.explain.move_numbers import result_numbers
+from motorsel.explain.profile_move import profile_direction
 
 AXIS_ASSUMPTIONS: tuple[str, ...] = (
     "The motor has a linear speed-torque line (ideal DC motor from the datasheet's stall torque, no-load speed, "
@@ -58,26 +61,21 @@ PROFILE_ASSUMPTION = (
     "the move the motor holds the load against gravity."
 )
 
-PROFILE_NOT_SHOWN = (
-    "This move file prescribes {a} {kind} profile: the numbers and limits above are the profile's (as ranked), but "
-    "explain draws and tabulates the time-optimal move only; without [profile] it shows that move, its pictures and "
-    "its comparison with a trapezoid and a triangle."
+PROFILE_SHOWN = (
+    "This move file prescribes the {kind} profile: the move shown is that one (what the motor must give along it; "
+    "explain --json: curves), not the time-optimal move; rank and explain without [profile] show the optimal move "
+    "and its comparison with a trapezoid and a triangle."
 )
 
 _LINEAR_UNITS = {"position": "m", "speed": "m/s", "force": "N"}
 _ROTARY_UNITS = {"position": "rad", "speed": "rad/s", "force": "N*m"}
 
 
-def _one_chain(chain: Chain, j: int) -> Chain:
-    return Chain(*(getattr(chain, f)[:, j : j + 1] for f in ("ratio", "efficiency", "back_efficiency", "inertia",
-                                                              "torque", "viscous")))  # fmt: skip
-
-
 def _direction(sm: SolvedMove, j: int, samples: int) -> dict[str, dict[str, Any]]:
     """The curves and numbers of one direction of candidate ``j``'s move."""
     r, m = sm.result, sm.motor
     kt = float(m.torque_constant[j])
-    v_n, q, damping, n0 = (float(a[j]) for a in (m.nominal_voltage, m.stall_torque, m.damping, m.no_load_speed))
+    v_n, n0 = float(m.nominal_voltage[j]), float(m.no_load_speed[j])
     k = float(r.k[j])
     u = k * v_n
     per_load = float(np.prod(sm.chain.ratio[:, j]))  # motor rad per unit of load travel
@@ -99,19 +97,7 @@ def _direction(sm: SolvedMove, j: int, samples: int) -> dict[str, dict[str, Any]
         "switch_time": float(r.switch_time[j]),
         "stop_time": float(r.stop_time[j]),
     }
-    w_top = max(k * n0, float(r.peak_speed[j])) * 1.05
-    w = np.linspace(0.0, w_top, 60)
-    hold_sign = float(np.sign(np.broadcast_to(sm.forces.hold, r.k.shape)[j]))
-    plane = {
-        "path_speed": tr.speed,
-        "path_torque": tr.torque,
-        "line_speed": w,
-        "line_torque_forward": k * q - damping * w,
-        "line_torque_reverse": -k * q - damping * w,
-        "load_line_torque": running_torque(_one_chain(sm.chain, j), w, float(m.friction[j])),
-        "applied_voltage": u,
-        "holding_torque": hold_sign * float(r.holding_torque[j]),
-    }
+    plane = speed_torque(sm, j, k, u, tr.speed, tr.torque, max(k * n0, float(r.peak_speed[j])))
     pm = phase_means(r, j, kt)
     phases = {name: {**ph, "distance": ph["angle"] / per_load} for name, ph in pm.items()}
     numbers = {
@@ -119,19 +105,7 @@ def _direction(sm: SolvedMove, j: int, samples: int) -> dict[str, dict[str, Any]
         "voltage_scale": k,
         "switch_time": float(r.switch_time[j]),
         "stop_time": float(r.stop_time[j]),
-        "peak_motor_speed": float(r.peak_speed[j]),
-        "peak_load_speed": float(r.peak_speed[j]) / per_load,
-        "peak_current": float(r.peak_current[j]),
-        "peak_gear_torque": float(r.peak_stage_torque[0, j]),
-        "peak_force": float(r.peak_stage_torque[-1, j]),
-        "load_force": float(np.broadcast_to(sm.forces.constant, r.k.shape)[j]),
-        "running_torque_at_start": float(plane["load_line_torque"][0]),
-        "energy_in": float(r.energy_in[j]),
-        "energy_drawn": float(r.energy_drawn[j]),
-        "energy_returned": float(r.energy_returned[j]),
-        "copper_loss": float(r.copper_loss[j]),
-        "holding_torque": plane["holding_torque"],
-        "holding_current": float(r.holding_current[j]),
+        **result_numbers(sm, j, per_load, plane),
         **phases,
     }
     return {"move": move, "speed_torque": plane, "numbers": numbers}
@@ -178,9 +152,6 @@ def axis_parts(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult, ca
                 "peak_linear_speed", "holding_current", "energy_returned", "energy_in", "load_share"):  # fmt: skip
         axis[key] = cand[key]
     notes = [NOT_SHOWN_CYCLE if spec.cycle else NOT_SHOWN]
-    if spec.profile != "optimal":  # the engine's numbers are the profile's; its curves are not drawn (yet)
-        notes = [PROFILE_NOT_SHOWN.format(a="an" if spec.profile == "s-curve" else "a", kind=spec.profile)]
-        return {"derived": derived, "phases": {}, "axis": axis, "curves": {}, "notes": notes, "cycle": {}}
     if valid.size == 0:
         notes.append("The catalogue data of this candidate are not physical: there is no move to show.")
         return {"derived": derived, "phases": {}, "axis": axis, "curves": {}, "notes": notes, "cycle": {}}
@@ -190,14 +161,20 @@ def axis_parts(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult, ca
         if bits:
             why = "; ".join(t for b, t in bangbang.REASON_TEXT.items() if bits & b)
             notes.append(f"There is no move {d} to show: {why}.")
-    per = {d: _direction(sm, 0, samples) for d, sm in moves.items() if not int(sm.result.reasons[0]) & none}
+    u_lim = float(res.voltage_limit[0])
+    if spec.profile != "optimal":  # the prescribed move every candidate follows, sampled from the profile
+        leg_of = {leg.name: leg for leg in legs(spec)}
+        per = {d: profile_direction(spec, leg_of[d], sm, u_lim, 0, samples) for d, sm in moves.items()
+               if not int(sm.result.reasons[0]) & none}  # fmt: skip
+        notes = [PROFILE_SHOWN.format(kind=spec.profile)]
+    else:
+        per = {d: _direction(sm, 0, samples) for d, sm in moves.items() if not int(sm.result.reasons[0]) & none}
     sm0 = next(iter(moves.values()))
     axis["motor_per_load"] = float(np.prod(sm0.chain.ratio[:, 0]))
     axis["motor_inertia"] = float(sm0.motor.inertia[0])
     axis["motor_friction"] = float(sm0.motor.friction[0])
     derived["I_m"] = axis["motor_inertia"]
     derived["motor_friction"] = axis["motor_friction"]
-    u_lim = float(res.voltage_limit[0])
     both = ax.direction == "both"
     curves = {
         "move": {"directions": {d: p["move"] for d, p in per.items()}, "distance": spec.distance},
@@ -223,4 +200,4 @@ def axis_parts(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult, ca
     return {"derived": derived, "phases": phases, "axis": axis, "curves": curves, "notes": notes, "cycle": cyc}
 
 
-__all__ = ["AXIS_ASSUMPTIONS", "NOT_SHOWN", "NOT_SHOWN_CYCLE", "PROFILE_ASSUMPTION", "PROFILE_NOT_SHOWN", "axis_parts"]
+__all__ = ["AXIS_ASSUMPTIONS", "NOT_SHOWN", "NOT_SHOWN_CYCLE", "PROFILE_ASSUMPTION", "PROFILE_SHOWN", "axis_parts"]

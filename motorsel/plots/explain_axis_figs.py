@@ -93,6 +93,8 @@ def _title(ex: Explanation) -> str:
 def _label(ex: Explanation, d: str) -> str:
     ph = ex.phases[d]
     who = (f"move {d}: " if ex.move.cycle else f"{d}: ") if len(ex.phases) > 1 else ""
+    if "profile" in ph:  # a prescribed profile: the largest voltage its path needs, where it decelerates
+        return f"{who}{ph['profile']}, up to {ph['voltage']:.3g} V, decelerating from {ph['switch_time'] * 1e3:.3g} ms"
     return f"{who}±{ph['voltage']:.3g} V, reversal at {ph['switch_time'] * 1e3:.3g} ms"
 
 
@@ -223,14 +225,18 @@ def figure_axis_speed_torque(ex: Explanation) -> Figure:
         dark, light = colours(d)
         w = c["line_speed"] * RPM * s
         u = c["applied_voltage"]
-        _line(ax, c["line_torque_forward"] * MQ * s, w, f"line_forward:{d}", color=light, lw=1.2, ls="--",
-              label=f"motor line at +{u:.3g} V / −{u:.3g} V{_tag(ex, d)}", **mk)  # fmt: skip
-        _line(ax, c["line_torque_reverse"] * MQ * s, w, f"line_reverse:{d}", color=light, lw=1.2, ls="--", **mk)
+        # a prescribed profile applies no fixed voltage: its envelope is the supply limit's line, drawn below
+        prescribed = ex.move.profile != "optimal"
+        if not prescribed:
+            _line(ax, c["line_torque_forward"] * MQ * s, w, f"line_forward:{d}", color=light, lw=1.2, ls="--",
+                  label=f"motor line at +{u:.3g} V / −{u:.3g} V{_tag(ex, d)}", **mk)  # fmt: skip
+            _line(ax, c["line_torque_reverse"] * MQ * s, w, f"line_reverse:{d}", color=light, lw=1.2, ls="--", **mk)
         _line(ax, c["load_line_torque"] * MQ * s, w, f"load_line:{d}", color=dark, lw=1.1, ls=LOAD_STYLE,
               label=f"load torque at the motor shaft at steady speed{_tag(ex, d)}", **mk)  # fmt: skip
         tq, sp = c["path_torque"] * MQ * s, c["path_speed"] * RPM * s
         _line(ax, tq, sp, f"path:{d}", color=dark, lw=2.4,
-              label=f"operating path{_tag(ex, d)}: accelerate, reverse, brake", **mk)  # fmt: skip
+              label=f"operating path{_tag(ex, d)}: " + (f"the {ex.move.profile} profile" if prescribed
+                                                            else "accelerate, reverse, brake"), **mk)  # fmt: skip
         ax.plot([tq[0]], [sp[0]], "o", color="tab:green", ms=6, zorder=5, label="start" if k == 0 else None)
         ax.plot([tq[-1]], [sp[-1]], "s", color="tab:red", ms=5, zorder=5, label="end (at rest)" if k == 0 else None)
         h = c["holding_torque"] * MQ * s

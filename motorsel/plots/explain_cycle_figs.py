@@ -181,7 +181,8 @@ def _move_text(ex: Explanation, m: dict[str, Any]) -> str:
     gap = "" if unit == "°" else " "
     rest = f", rest {m['dwell'] * 1e3:.4g} ms" if m["dwell"] > 0 else ""
     where = f"{m['way'] * m['distance'] * f:.4g}{gap}{unit} in {m['move_time'] * 1e3:.4g} ms"
-    return f"{where}{rest}, ±{m['voltage']:.3g} V"
+    volts = f"±{m['voltage']:.3g} V" if ex.move.profile == "optimal" else f"up to {m['voltage']:.3g} V"
+    return f"{where}{rest}, {volts}"
 
 
 def energy_bars(ex: Explanation) -> list[dict[str, Any]]:
