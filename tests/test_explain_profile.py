@@ -2,7 +2,8 @@
 ``rank`` gave (the profile's numbers and limits) and shows the prescribed move itself -- its table (accelerate,
 cruise, decelerate), pictures 1-3 and, for a cycle, 4-5 -- sampled from the profile
 (:mod:`motorsel.core.moves.profile_path`, checked against the engine's exact integrals in
-``tests/test_profile_path.py``).  Until 2026-12-21 it stopped with a traceback (``'ProfileMove' object has no
+``tests/test_profile_path.py``), and beside it, in the comparison, the time-optimal move of the same motor and gear.
+Until 2026-12-21 it stopped with a traceback (``'ProfileMove' object has no
 attribute 'stop_time'``) for every such file.
 """
 
@@ -39,9 +40,19 @@ def test_explain_of_a_prescribed_profile(tmp_path: Path, bundled_db_url: str, na
     args = ["explain", "maxon", part, str(path), "--db", bundled_db_url]
     data = json.loads(runner.invoke(app, [*args, "--json"]).output)
     assert data["move"]["profile"] == "trapezoid"
-    assert data["profiles"] == {}  # (the comparison is the optimal move's: explain without [profile] shows it)
+    # the comparison: the optimal move of the same motor and gear beside the profiles, the file's own (a 1/3
+    # trapezoid) with the ranked numbers (the engine evaluated the same profile at the same ratio and winding)
+    comp = data["profiles"]["moves"]
+    assert len(comp) == len(data["phases"])
+    first = comp[0]["rows"]
+    assert set(first) == {"optimal", "trapezoid 1/3", "triangle"}
+    if not name.startswith("cycle"):  # (a cycle's ranked voltage is its worst move's)
+        assert first["trapezoid 1/3"]["voltage"] == pytest.approx(data["candidate"]["voltage"], rel=1e-9)
+    for mv in comp:
+        assert mv["rows"]["optimal"]["voltage"] <= mv["rows"]["trapezoid 1/3"]["voltage"]
     assert set(data["curves"]) >= {"move", "speed_torque"}
     assert any("prescribes the trapezoid profile" in n for n in data["notes"])
+    assert not any("There is no move" in n for n in data["notes"])
     assert any(a.startswith("The axis follows the prescribed trapezoid profile") for a in data["assumptions"])
     assert not any(a.startswith("The drive applies full voltage") for a in data["assumptions"])
     # the numbers are the ranking's row for the same file (the profile's move)
@@ -66,7 +77,7 @@ def test_explain_of_a_prescribed_profile(tmp_path: Path, bundled_db_url: str, na
     text = runner.invoke(app, args, env={"COLUMNS": "120"})
     assert text.exit_code == 0 and "Traceback" not in text.output
     assert "(the prescribed trapezoid profile)" in text.output and "cruise" in text.output
-    assert "against prescribed profiles" not in text.output
+    assert "against prescribed profiles" in text.output
     out = tmp_path / "pictures"
     pics = runner.invoke(app, [*args, "--out", str(out)])
     assert pics.exit_code == 0, pics.output

@@ -62,9 +62,8 @@ PROFILE_ASSUMPTION = (
 )
 
 PROFILE_SHOWN = (
-    "This move file prescribes the {kind} profile: the move shown is that one (what the motor must give along it; "
-    "explain --json: curves), not the time-optimal move; rank and explain without [profile] show the optimal move "
-    "and its comparison with a trapezoid and a triangle."
+    "This move file prescribes the {kind} profile: the move shown is that one (what the motor must give along it), "
+    "as ranked; the comparison below puts the time-optimal move of the same motor and gear beside it."
 )
 
 _LINEAR_UNITS = {"position": "m", "speed": "m/s", "force": "N"}

@@ -16,11 +16,13 @@ distance, time and load.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
 import numpy as np
 
+from motorsel.core import axis_profile
 from motorsel.core import engine as eng
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.core.cycle import legs
@@ -68,10 +70,13 @@ def compare(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult) -> di
     way it goes).  Each row has ``voltage`` [V], ``peak_current`` [A], ``peak_torque`` and ``rms_torque``
     [N m, motor], ``peak_speed`` [rad/s, motor], ``energy_drawn`` and ``copper_loss`` [J] and ``shortest``
     [s] (None where the move cannot be made within the supply; None for any value that is not finite).
-    Empty where the candidate has no move, and for a prescribed profile (the candidate's move is that one)."""
-    if spec.profile != "optimal":  # the candidate's move is the prescribed one (explain says so)
-        return {}
+    Empty where the candidate has no move.  For a file that prescribes a profile the optimal move is solved
+    for the comparison at the same ratio and winding (the engine ranked the profile), and the file's own profile
+    is a column of its own where it is not one of :data:`PROFILES`."""
     aspec = eng.as_axis(spec)
+    own = axis_profile.of(aspec)
+    if own is not None:  # the candidate was ranked on the profile: its optimal move, for the comparison
+        aspec = dataclasses.replace(aspec, profile="optimal")
     valid, moves = solved_moves(aspec, one, res.gear_ratio, res.rho, eng.resistance_factor(res, one))
     if valid.size == 0:
         return {}
@@ -83,7 +88,7 @@ def compare(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult) -> di
             seen[leg.key]["moves"].append(leg.name)
             continue
         # the leg's own time where the first move takes spec.move_time (every move of a cycle as written)
-        rows = _rows(moves[leg.name], spec, leg.distance, leg.move_time, u_lim)
+        rows = _rows(moves[leg.name], spec, leg.distance, leg.move_time, u_lim, _columns(own))
         if rows is None:  # (this move has none to compare)
             continue
         seen[leg.key] = {"moves": [leg.name], "direction": leg.direction, "distance": leg.distance,
@@ -94,8 +99,18 @@ def compare(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult) -> di
     return {"direction": out[0]["moves"][0], "rows": out[0]["rows"], "moves": out}
 
 
-def _rows(sm: SolvedMove, spec: eng.MoveSpec, distance: float, t_s: float,
-          u_lim: float) -> dict[str, dict[str, float | None]] | None:  # fmt: skip
+_Columns = tuple[tuple[str, prof.Profile], ...]
+
+
+def _columns(own: prof.Profile | None) -> _Columns:
+    """:data:`PROFILES`, and the file's own profile where it is another one."""
+    if own is None or any(own == p for _, p in PROFILES) or (own.kind == "triangle"):
+        return PROFILES
+    return (*PROFILES, (f"this file's {own.kind}", own))
+
+
+def _rows(sm: SolvedMove, spec: eng.MoveSpec, distance: float, t_s: float, u_lim: float,
+          columns: _Columns = PROFILES) -> dict[str, dict[str, float | None]] | None:  # fmt: skip
     """The comparison's rows for one move (``sm``, solved over ``distance`` in ``t_s``); None where it has no
     move (a jam, non-physical data)."""
     r = sm.result
@@ -122,7 +137,7 @@ def _rows(sm: SolvedMove, spec: eng.MoveSpec, distance: float, t_s: float,
         # spike can make its own shortest move longer than a profile's)
         "shortest": _optimal_shortest(sm, distance, t_s, k_lim, i_max),
     }
-    for name, p in PROFILES:
+    for name, p in columns:
         pr = prof.evaluate(p, m, sm.chain, distance, t_s, resistance=res_ohm)
         short = profile_fit.shortest_time(p, m, sm.chain, distance, u_lim,
                                           current_max=i_max if i_max is not None else math.inf,
