@@ -76,12 +76,26 @@ def test_sampled_move_is_the_profiles(axes, prof: Profile) -> None:
         np.testing.assert_allclose(path.inertia_torque + path.load_torque, path.torque, rtol=0, atol=1e-14 * scale)
 
 
-def test_corners_are_sampled_on_both_sides() -> None:
-    """A trapezoid's acceleration jumps at its corners: each corner is sampled twice, the value before and after."""
-    prof = Profile("trapezoid", 0.25)
-    t = sample_times(prof, 2.0, 11)
-    for corner in (0.5, 1.5):
-        k = np.flatnonzero(t == corner)
-        assert k.size >= 2
-        _, _, a = kinematics(prof, np.array([corner - 1e-6, corner + 1e-6]), 2.0, 1.0)
-        assert a[0] != a[1]  # (a jump there)
+def test_corners_are_sampled_on_both_sides(axes) -> None:
+    """A trapezoid's acceleration jumps at its corners: each corner is sampled twice, the value just before the
+    jump and just after, so the sampled torque steps there instead of ramping over a sample interval."""
+    motor, chain, _ = axes
+    m, c = _one(motor, chain, 0)
+    prof = Profile("trapezoid", 1.0 / 3.0)
+    n_total = float(np.prod(c.ratio[:, 0]))
+    seg = prof.segments()
+    grid = np.linspace(0.01, 5.0, 2000)  # move times where corner / T_s rounds below the profile's own fraction
+    odd = [float(x) for x in grid if any((f * x) / x < f for f in seg["t0"][1:])]
+    assert len(odd) >= 3
+    for ts in (*odd[:3], 2.9):
+        t = sample_times(prof, ts, 11)
+        path = sample(prof, m, c, 1.0, ts, t)
+        corners = np.unique(t[1:][t[1:] == t[:-1]])
+        inner = corners[(corners > 0.0) & (corners < ts)]
+        assert inner.size == 2
+        for corner in inner:
+            k = np.flatnonzero(t == corner)
+            _, _, a = kinematics(prof, np.array([corner * (1 - 1e-6), corner * (1 + 1e-6)]), ts, 1.0)
+            assert a[0] != a[1]  # (a jump there)
+            assert path.acceleration[k[0]] == pytest.approx(a[0] * n_total, rel=1e-9)
+            assert path.acceleration[k[-1]] == pytest.approx(a[1] * n_total, rel=1e-9)

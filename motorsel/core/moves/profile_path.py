@@ -83,12 +83,11 @@ def sample(profile: Profile, motor: LinearMotor, chain: Chain, distance: float, 
     ke = float(np.asarray(motor.nominal_voltage).reshape(-1)[0] / np.asarray(motor.no_load_speed).reshape(-1)[0])
     res = float(np.asarray(motor.resistance).reshape(-1)[0])
     cur = torque / kt
-    seg = profile.segments()
     f = profile.fraction
     return ProfilePath(
         time=t, speed=w, angle=x * n_total, acceleration=acc, torque=torque, inertia_torque=inertia,
         load_torque=torque - inertia, current=cur, voltage=res * cur + ke * w, load_position=x, load_speed=v,
-        accel_end=f * move_time, decel_start=(1.0 - f) * move_time if seg["dt"].size else move_time,
+        accel_end=f * move_time, decel_start=(1.0 - f) * move_time,
     )  # fmt: skip
 
 
