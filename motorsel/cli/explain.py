@@ -253,7 +253,7 @@ def profiles_tables(ex: Explanation) -> list:  # -> rich Tables (rich is importe
     p = ex.profiles
     if not p:
         return []
-    moves = p.get("moves") or [{"moves": [p["direction"]], "rows": p["rows"]}]
+    moves = p["moves"]
     several = len(moves) > 1 or len(moves[0]["moves"]) > 1
     tables = [_profiles_table(mv["rows"], _move_words(ex, mv) if several else "") for mv in moves]
     tables[-1].caption = (
@@ -275,8 +275,6 @@ def _move_words(ex: Explanation, mv: dict) -> str:
     else:
         which = "the move " + " and ".join(names)
     which = which[0].upper() + which[1:]
-    if "distance" not in mv:
-        return which
     linear = bool((ex.axis or {}).get("linear"))
     sign = "-" if names[0].isdigit() and mv.get("direction") == "down" else ""  # as the cycle's file writes it
     dist = f"{sign}{_g(mv['distance'] * 1e3)} mm" if linear else f"{sign}{_g(math.degrees(mv['distance']))}°"
