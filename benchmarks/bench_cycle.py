@@ -8,9 +8,10 @@ and three rests (six ``[[cycle]]`` entries: six segments as the issue counts the
   times the cycle's distinct moves, the solves it makes), CPU time, best of ``--repeat``; the baseline is the same
   call on the cycle's first move alone (a one-move cycle), so the ratio says what the other moves cost;
 - the whole engine (:func:`motorsel.core.engine.evaluate`: free gear, warm winding, shortest cycle), CPU;
-- the whole process, ``motorsel rank FILE`` (wall, median of ``--repeat`` fresh processes), against the floor
-  ``python -c "import numpy, sqlalchemy"`` timed in the same run (the issue's target: a 6-segment cycle in
-  under 2 s end to end).
+- the whole process, ``motorsel rank FILE`` (wall, median of ``--repeat`` fresh processes, with compiled
+  bytecode as an installed package has it: one untimed run first fills a temporary ``PYTHONPYCACHEPREFIX``),
+  against the floor ``python -c "import numpy, sqlalchemy"`` timed in the same run (the issue's target: a
+  6-segment cycle in under 2 s end to end).
 
 Targets (issue 13): at least 2e5 candidate-cycles/s per segment on one core (``taskset -c 0``); a 6-segment
 cycle ranked in under 2 s.  Prints figures, asserts nothing.
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import statistics
 import subprocess
 import sys
@@ -74,13 +76,29 @@ def _cpu(fn, repeat: int) -> float:
     return best
 
 
-def _wall(cmd: list[str], repeat: int) -> float:
+def _wall(cmd: list[str], repeat: int, env: dict[str, str]) -> float:
+    subprocess.run(cmd, check=True, capture_output=True, env=env)  # untimed: fills the bytecode cache
     times = []
     for _ in range(repeat):
         t = time.perf_counter()
-        subprocess.run(cmd, check=True, capture_output=True)
+        subprocess.run(cmd, check=True, capture_output=True, env=env)
         times.append(time.perf_counter() - t)
     return statistics.median(times)
+
+
+def _env(tmp: Path) -> dict[str, str]:
+    """The environment of an installed package: compiled bytecode (to a temporary cache), as bench_rank.py."""
+    env = dict(os.environ)
+    env.pop("MOTORSEL_DB", None)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["PYTHONPYCACHEPREFIX"] = str(tmp / "pycache")
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO), *filter(None, [os.environ.get("PYTHONPATH")])])
+    return env
+
+
+def _motorsel() -> list[str]:
+    exe = Path(sys.executable).with_name("motorsel")
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "motorsel"]
 
 
 def main() -> None:
@@ -105,7 +123,8 @@ def main() -> None:
     for name, text in (("three_moves_six_entries", THREE), ("six_moves", SIX)):
         made.append(tmp / f"{name}.toml")
         made[-1].write_text(text, encoding="utf-8")
-    floor = _wall([sys.executable, "-c", "import numpy, sqlalchemy"], args.repeat)
+    env = _env(tmp)
+    floor = _wall([sys.executable, "-c", "import numpy, sqlalchemy"], args.repeat, env)
     print(f"bundled catalogue: {len(catalog.motors)} motors, {len(catalog.pairs)} pairs; "
           f"floor (python -c 'import numpy, sqlalchemy'): {floor:.3f} s")  # fmt: skip
     print(f"{'cycle':24} {'moves':>5} {'solved':>6} {'cand':>6} {'cand-moves/s':>12} {'1-move/s':>9} "
@@ -126,7 +145,7 @@ def main() -> None:
         one = dataclasses.replace(move, cycle=move.cycle[:1])
         s1 = ac.Setup(one, built)
         t_one = _cpu(lambda s=s1, ok=ok, g=ratio, t=one.move_time: ac.checks(s, s.take(ok), g, t), args.repeat)
-        wall = _wall([sys.executable, "-m", "motorsel", "rank", str(path), "--db", url], args.repeat)
+        wall = _wall([*_motorsel(), "rank", str(path), "--db", url], args.repeat, env)
         print(f"{path.stem:24} {len(move.cycle):5d} {distinct:6d} {ok.size:6d} {ok.size * distinct / t_all:12.3g} "
               f"{ok.size / t_one:9.3g} {t_engine:8.2f} {wall:7.2f} {wall / floor:7.1f}")  # fmt: skip
 
