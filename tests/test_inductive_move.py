@@ -253,3 +253,40 @@ def test_the_sampled_trajectory_follows_the_ode_between_the_switches():
             assert np.max(np.abs(tr["position"][inside] - ref[2])) <= 1e-7 * c["dist"]
             assert np.all(np.abs(tr["voltage"][inside & (times > ta) & (times < tb)]) == volt)
             y = sol.y[:, -1]
+
+
+def test_the_coarse_continuation_finds_the_fine_ones_root_and_falls_back_where_it_fails(monkeypatch):
+    """The underdamped switch times come from a continuation in ``L`` with steps of ``_FAST_STEPS`` (4x) first and
+    of ``_STEPS`` (1.25x) for a candidate whose last Newton did not converge.  Both must land on the same root (the
+    move is unique for these draws: the ODE test checks it), and the fallback must put its answers in place."""
+    from motorsel.core.moves import _inductive_roots as ir
+
+    c = _draw(2000, seed=5)
+    under = np.flatnonzero(_solve(c).underdamped)
+    assert under.size > 300 and np.max(c["ind"][under] / (c["res"][under] * c["t"][under])) > 0.3
+    args = [c[k][under] for k in ("res", "ind", "ke", "kt", "inertia", "t")]
+    b4, a4, ok4 = ir.underdamped(*args)
+    fine = ir._continuation(*args, ir._STEPS)
+    assert ir._FAST_STEPS == 4.0 and np.array_equal(ok4, fine[2]) and ok4.mean() > 0.99
+    np.testing.assert_allclose(b4[ok4], fine[0][ok4], rtol=1e-12, atol=0.0)
+    np.testing.assert_allclose(a4[ok4], fine[1][ok4], rtol=1e-12, atol=0.0)
+
+    real = ir._continuation
+    calls = []
+
+    def coarse_fails_on_every_third(*a):  # the coarse try "not converged" on every third candidate
+        b, a_, ok = real(*a)
+        calls.append((a[-1], ok.size))
+        if a[-1] == ir._FAST_STEPS:
+            ok = ok.copy()
+            ok[::3] = False
+            b, a_ = b.copy(), a_.copy()
+            b[::3], a_[::3] = np.nan, np.nan
+        return b, a_, ok
+
+    monkeypatch.setattr(ir, "_continuation", coarse_fails_on_every_third)
+    b, a, ok = ir.underdamped(*args)
+    assert calls == [(4.0, under.size), (1.25, len(range(0, under.size, 3)))]
+    np.testing.assert_array_equal(ok, ok4)
+    np.testing.assert_allclose(b[ok], b4[ok], rtol=1e-12, atol=0.0)
+    np.testing.assert_allclose(a[ok], a4[ok], rtol=1e-12, atol=0.0)

@@ -26,7 +26,8 @@ from motorsel.core.moves import _inductive_segments as sg
 from motorsel.core.numerics import FloatArray, ln_cosh, ln_cosh_over_sq
 
 _EPS = float(np.finfo(np.float64).eps)
-_STEPS = 1.25  # continuation: L grows by at most this factor per step
+_STEPS = 1.25  # continuation: L grows by at most this factor per step (where the fast steps did not converge)
+_FAST_STEPS = 4.0  # the first try's factor
 _MAX_STEPS = 200
 _GRID = 512  # Pontryagin check: samples of the switching function over the move
 
@@ -107,8 +108,7 @@ def distance_per_volt_over(r: sg.Rates, t: FloatArray, b: FloatArray) -> FloatAr
         return 2.0 * (ln_cosh(y) + np.log1p(-np.tanh(y) * np.expm1(l1 * b))) / l1
 
 
-def _residual(r: sg.Rates, t: FloatArray, b: FloatArray, a: FloatArray):
-    e_t, s_t = sg.es(r, t)
+def _residual(r: sg.Rates, e_t: FloatArray, s_t: FloatArray, b: FloatArray, a: FloatArray):
     e_b, s_b = sg.es(r, b)
     e_a, s_a = sg.es(r, a)
     f1 = e_b - e_a - 0.5 * (1.0 - e_t)
@@ -122,48 +122,73 @@ def newton2(
     r: sg.Rates, t: FloatArray, b: FloatArray, a: FloatArray, iters: int
 ) -> tuple[FloatArray, FloatArray, np.ndarray]:
     """Newton on ``(F1, F2) = 0`` in ``(b, a)`` kept inside ``0 < b < a < T``; ``converged`` where the last step was
-    below the rounding (or the steps stopped shrinking below ``1e-10 a``)."""
+    below the rounding (or the steps stopped shrinking below ``1e-10 a``).
+
+    Each step works on the candidates not yet converged only (a converged one is left as it is: the same numbers
+    as iterating all of them together, the cost the sum of the steps)."""
+    b, a = np.array(b, dtype=np.float64), np.array(a, dtype=np.float64)
     done = np.zeros(b.shape, dtype=bool)
+    act = np.arange(b.size)
+    rk, ba, aa = r, b, a
     prev = np.full(b.shape, np.inf)
     with np.errstate(all="ignore"):
+        e_t, s_t = sg.es(r, t)
         for _ in range(iters):
-            f1, f2, j11, j12, j21, j22 = _residual(r, t, b, a)
+            f1, f2, j11, j12, j21, j22 = _residual(rk, e_t, s_t, ba, aa)
             det = j11 * j22 - j12 * j21
             db = (-f1 * j22 + j12 * f2) / det
             da = (-j11 * f2 + j21 * f1) / det
-            lam = np.ones_like(b)
+            lam = np.ones_like(ba)
+            tk = t[act]
             for _ in range(40):  # shorten the step until it stays inside the domain
-                bn, an = b + lam * db, a + lam * da
-                bad = ~((bn > 0.0) & (an > bn) & (an < t))
+                bn, an = ba + lam * db, aa + lam * da
+                bad = ~((bn > 0.0) & (an > bn) & (an < tk))
                 if not bad.any():
                     break
                 lam = np.where(bad, 0.5 * lam, lam)
-            bn, an = b + lam * db, a + lam * da
-            good = np.isfinite(bn) & np.isfinite(an) & (bn > 0.0) & (an > bn) & (an < t)
+            bn, an = ba + lam * db, aa + lam * da
+            good = np.isfinite(bn) & np.isfinite(an) & (bn > 0.0) & (an > bn) & (an < tk)
             # the times are known to the rounding of the longest, a (a step of a few ulp of a is noise)
-            conv = good & (np.abs(lam * db) <= 16.0 * _EPS * a) & (np.abs(lam * da) <= 16.0 * _EPS * a)
+            conv = good & (np.abs(lam * db) <= 16.0 * _EPS * aa) & (np.abs(lam * da) <= 16.0 * _EPS * aa)
             conv |= good & (f1 == 0.0) & (f2 == 0.0)
             # or stalled at the rounding noise of an ill-conditioned system (the rest check in the caller decides)
             size = np.maximum(np.abs(lam * db), np.abs(lam * da))
-            conv |= good & (size <= 1e-10 * a) & (size >= 0.5 * prev)
+            conv |= good & (size <= 1e-10 * aa) & (size >= 0.5 * prev)
             prev = np.where(good, size, prev)
-            b = np.where(done | ~good, b, bn)
-            a = np.where(done | ~good, a, an)
-            done |= conv
-            if done.all():
+            ba = np.where(good, bn, ba)
+            aa = np.where(good, an, aa)
+            b[act], a[act] = ba, aa
+            done[act] = conv
+            keep = ~conv
+            if not keep.any():
                 break
+            act = act[keep]
+            rk, ba, aa, prev = rk.take(keep), ba[keep], aa[keep], prev[keep]
+            e_t, s_t = e_t[keep], s_t[keep]
     return b, a, done
 
 
 def underdamped(res: FloatArray, ind: FloatArray, ke: FloatArray, kt: FloatArray, inertia: FloatArray,
                 t: FloatArray) -> tuple[FloatArray, FloatArray, np.ndarray]:  # fmt: skip
     """``(b, a, converged)`` for complex eigenvalues: from the critically damped winding ``L_c = R^2 J / (4 k_e k_t)``
-    (solved by :func:`overdamped`) along ``L_c (L / L_c)^s``, ``s`` from 0 to 1, by Newton at every step."""
+    (solved by :func:`overdamped`) along ``L_c (L / L_c)^s``, ``s`` from 0 to 1, by Newton at every step: steps of
+    :data:`_FAST_STEPS` in ``L`` first, of :data:`_STEPS` for a candidate whose last Newton did not converge."""
+    b, a, conv = _continuation(res, ind, ke, kt, inertia, t, _FAST_STEPS)
+    redo = np.flatnonzero(~conv)
+    if redo.size and _FAST_STEPS != _STEPS:
+        b[redo], a[redo], conv[redo] = _continuation(res[redo], ind[redo], ke[redo], kt[redo], inertia[redo],
+                                                     t[redo], _STEPS)  # fmt: skip
+    return b, a, conv
+
+
+def _continuation(res: FloatArray, ind: FloatArray, ke: FloatArray, kt: FloatArray, inertia: FloatArray,
+                  t: FloatArray, factor: float) -> tuple[FloatArray, FloatArray, np.ndarray]:  # fmt: skip
+    """:func:`underdamped` with ``L`` growing by at most ``factor`` per step."""
     l_c = res * res * inertia / (4.0 * ke * kt)
     b, a, ok = overdamped(sg.rates(res, l_c, ke, kt, inertia, critical=True), t)
     ratio = np.log(ind / l_c)
     # each candidate's own number of steps (a strongly underdamped one does not hold the others back)
-    steps = np.clip(np.ceil(ratio / np.log(_STEPS)), 1, _MAX_STEPS).astype(np.int64)
+    steps = np.clip(np.ceil(ratio / np.log(factor)), 1, _MAX_STEPS).astype(np.int64)
     conv = np.zeros(b.shape, dtype=bool)
     for j in range(1, int(np.max(steps, initial=1)) + 1):
         act = np.flatnonzero(steps >= j)
