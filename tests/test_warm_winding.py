@@ -103,18 +103,26 @@ def _arrays(obj: object, path: str = "res") -> dict[str, np.ndarray]:
     return {}
 
 
-@pytest.mark.parametrize("example", ["cycle_vertical_lift", "belt_axis"])
-def test_merged_passes_are_the_full_last_pass(example: str, bundled_catalog: CatalogArrays,  # noqa: F811
+@pytest.mark.parametrize(("example", "objective"), [
+    ("cycle_vertical_lift", None), ("belt_axis", None),  # real axes
+    ("pick_and_place", None), ("pick_and_place", "time"), ("pick_and_place", "peak"),  # the paper's engine
+])  # fmt: skip
+def test_merged_passes_are_the_full_last_pass(example: str, objective: str | None,
+                                              bundled_catalog: CatalogArrays,  # noqa: F811
                                               monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
-    """The warm winding's passes merged into one result (the last pass on the feasible candidates alone) give
-    every number -- ``fit`` against each motor's free gear, ``min_move_time``, the order -- exactly as a last
-    pass over every candidate, on a sample of the bundled catalogue where the iteration moves candidates."""
+    """The warm winding's passes merged into one result (real axes: the last pass on the feasible candidates
+    alone; the paper's engine: the shortest moves alone, with the inductance where it is solved) give every
+    number -- ``fit`` against each motor's free gear, ``min_move_time``, the order -- exactly as a last pass
+    over every candidate, on a sample of the bundled catalogue where the iteration moves candidates."""
     from motorsel import selection
     from motorsel.core import engine
+    from motorsel.core.spec import INDUCTANCE_NEGLECTED
     from motorsel.move import parse_move_text
 
     path = REPO / "data" / "examples" / f"{example}.toml"
     move = selection.evaluated_spec(parse_move_text(path.read_text(encoding="utf-8"), source=str(path)))
+    if objective is not None:
+        move = dataclasses.replace(move, objective=objective)
     rng = np.random.default_rng(5)
     keep = np.zeros(len(bundled_catalog.pairs), dtype=bool)
     keep[rng.choice(len(bundled_catalog.pairs), 3000, replace=False)] = True
@@ -127,6 +135,9 @@ def test_merged_passes_are_the_full_last_pass(example: str, bundled_catalog: Cat
     monkeypatch.setattr(engine, "MERGE_PASSES", False)
     full = evaluate(move, cat)
     assert merged.feasible.sum() >= 10 and set(merged.coupling) == {0, 1, 2}
+    if move.axis is None:  # the shortest moves of infeasible candidates too, many with the inductance
+        assert np.count_nonzero((merged.min_move_time > 0.0) & ~merged.feasible) > 100
+        assert np.count_nonzero((merged.unchecked & INDUCTANCE_NEGLECTED) == 0) > 1000
     a, b = _arrays(merged), _arrays(full)
     assert a.keys() == b.keys()
     for key in a:

@@ -172,8 +172,9 @@ from motorsel.core.spec import (
 _T = TypeVar("_T")
 
 MERGE_PASSES = True
-"""Real axes: the warm winding's passes merged into one result, the last one on the feasible candidates alone;
-False: the last pass on every candidate (the reference of ``tests/test_warm_winding.py``, bit-identical)."""
+"""The warm winding's passes merged into one result, then (real axes) the last one on the feasible candidates
+alone, (the paper's engine) the shortest moves of every candidate alone; False: the last pass on every candidate
+(the reference of ``tests/test_warm_winding.py``, bit-identical)."""
 
 
 def evaluate(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
@@ -198,19 +199,21 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
 
 def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, subset: np.ndarray | None = None,
            light: bool = False, time_ratio: FloatArray | None = None,
-           free_ratios: FloatArray | None = None, ratio_start: FloatArray | None = None) -> EngineResult:  # fmt: skip
+           free_ratios: FloatArray | None = None, ratio_start: FloatArray | None = None,
+           extras: dict[str, np.ndarray] | None = None) -> EngineResult:  # fmt: skip
     """One evaluation with the winding at ``factor`` times ``R_25`` (None: cold), of the candidates ``subset``
     (None: all), without ``min_move_time`` if ``light``; the paper engine's free gears at ``time_ratio`` if given
     (the ``"time"`` objective's ratios already found at these factors, see
     :func:`motorsel.core.engine_kernel.evaluate_catalog`); a real axis's free gears at ``free_ratios`` if given
-    and its free gears' searches started from ``ratio_start`` (:func:`motorsel.core.engine_axis.evaluate_axis`)."""
+    and its free gears' searches started from ``ratio_start`` (:func:`motorsel.core.engine_axis.evaluate_axis`);
+    the paper engine's ``extras`` filled (:func:`motorsel.core.engine_kernel.evaluate_catalog`)."""
     if not uses_paper_engine(move):
         from motorsel.core.engine_axis import evaluate_axis
 
         # the servo move and the prescribed profiles are the loaded engine's; without an axis on the paper's
         # lossless bare inertia
         return evaluate_axis(as_axis(move), catalog, factor, subset, light, free_ratios, ratio_start)
-    return evaluate_catalog(move, catalog, factor, subset, light, time_ratio)
+    return evaluate_catalog(move, catalog, factor, subset, light, time_ratio, extras)
 
 
 def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatArray | None]:
@@ -238,14 +241,15 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
     # from the hottest winding: a candidate whose cycle is at least that hot (most of those that fail on heat)
     # is done at once (the clipped map's fixed point is unique: the currents depend little on R)
     f = ratings.hottest_factor(rth, t_max)
-    res = _solve(move, catalog, f, light=True)
-    merge = MERGE_PASSES and not uses_paper_engine(move)  # each pass into ``res`` (the paper's min_move_time: all)
+    axis = not uses_paper_engine(move)
+    merge = MERGE_PASSES  # each pass into ``res``
+    extras: dict[str, np.ndarray] | None = None if axis or not merge else {}  # (the paper engine's, merged too)
+    res = _solve(move, catalog, f, light=True, extras=extras)
     # the paper engine under the "time" objective: the fastest ratios at each candidate's last factor, which the
     # final pass (at the same factors) takes rather than searching again
     fast = res.gear_ratio.copy() if move.objective == "time" and not merge else None
     g = ratings.winding_factor(_ratings(move, catalog, res, f), r25, t_max)  # the resistance its heat gives
     f_old, g_old = f.copy(), g.copy()
-    axis = not uses_paper_engine(move)
     last = res.gear_ratio.copy()  # real axes: each candidate's ratio at its last pass, the next search's start
     tol = thermal.ALPHA_CU * ratings.WINDING_XTOL
     for step in range(ratings.WINDING_ITER):
@@ -262,14 +266,21 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
             nxt = fa + (ga - fa) / (1.0 - q)
         f_old[act], g_old[act] = fa, ga
         f[act] = nxt
-        sub = _solve(move, catalog, f, act, light=True, ratio_start=last[act] if axis else None)
+        ex: dict[str, np.ndarray] | None = None if extras is None else {}
+        sub = _solve(move, catalog, f, act, light=True, ratio_start=last[act] if axis else None, extras=ex)
         last[act] = sub.gear_ratio
         g[act] = ratings.winding_factor(_ratings(move, catalog, sub, f[act]), r25[act], t_max[act])
         if merge:
             res = _put(res, sub, act)
+        if extras is not None and ex is not None:
+            extras = _put_rows(extras, ex, act, len(res))
         if fast is not None:
             fast[act] = sub.gear_ratio
-    if merge:  # every candidate as last solved, at its final factor; the shortest move of the feasible ones
+    if merge and extras is not None:  # the paper's: every candidate as last solved, its shortest move added
+        from motorsel.core.engine_kernel import with_min_move_time
+
+        res = with_min_move_time(move, catalog, f, res, extras)
+    elif merge:  # every candidate as last solved, at its final factor; the shortest move of the feasible ones
         fe = np.flatnonzero(res.feasible)
         # each at the factor of its last light pass: the free gears' ratios of that pass, not searched again
         top = _solve(move, catalog, f, fe, free_ratios=last[fe])

@@ -248,12 +248,70 @@ def _positive(x: FloatArray) -> np.ndarray:
 
 
 def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
-                     subset: np.ndarray | None = None, light: bool = False,
-                     time_ratio: FloatArray | None = None) -> EngineResult:  # fmt: skip
+                     subset: np.ndarray | None = None, light: bool = False, time_ratio: FloatArray | None = None,
+                     extras: dict[str, np.ndarray] | None = None) -> EngineResult:  # fmt: skip
     """Implementation of :func:`motorsel.core.engine.evaluate` (the winding at ``resistance_factor`` times
     ``R_25``, the candidates ``subset`` alone, see :func:`motorsel.core.candidates.build`; ``light``: without
-    ``min_move_time``; ``time_ratio``: see :func:`_evaluate`)."""
-    return _evaluate(move, catalog, resistance_factor, subset, light, time_ratio)[0]
+    ``min_move_time``; ``time_ratio``: see :func:`_evaluate`).  ``extras`` (a dict, or None): filled with what
+    :func:`with_min_move_time` needs besides the result, per candidate (``ome``: ``1 - eta`` as the kernel
+    formed it; ``inductance_solved``)."""
+    return _evaluate(move, catalog, resistance_factor, subset, light, time_ratio, extras)[0]
+
+
+def with_min_move_time(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None,
+                       res: EngineResult, extras: dict[str, np.ndarray]) -> EngineResult:  # fmt: skip
+    """``res`` (light evaluations of every candidate, each at its own ``resistance_factor``, with their ``extras``)
+    with ``min_move_time`` and ``order`` as the full evaluation at those factors gives them: the same numbers
+    (each candidate's depend on its own data alone), without solving every move again."""
+    built = build(move, catalog, resistance_factor)
+    params, valid = built.params, built.valid
+    eval_params = params
+    if move.objective == "time":  # the free gears at their fastest ratios, as _evaluate takes them
+        gear = np.flatnonzero(params.free & valid)
+        ratio = params.ratio.copy()
+        ratio[gear] = res.gear_ratio[gear]
+        eval_params = dataclasses.replace(params, ratio=ratio, free=np.zeros(len(params), dtype=bool))
+    ok = np.flatnonzero(valid)
+    l_solved = np.asarray(extras["inductance_solved"], dtype=bool)
+    min_time = _min_times(move, eval_params, ok, res.eta, extras["ome"], res.gear_ratio, res.rho, l_solved)
+    order = _order(move, built.rated_power, res.input_power_peak, res.motor_dissipation_avg, min_time, built.mass,
+                   built.price, res.margin, res.feasible)  # fmt: skip
+    return dataclasses.replace(res, min_move_time=min_time, order=order.astype(np.int64))
+
+
+def _min_times(move: MoveSpec, c: Candidates, ok: np.ndarray, eta: FloatArray, ome: FloatArray, ratio: FloatArray,
+               rho: FloatArray, l_solved: np.ndarray) -> FloatArray:  # fmt: skip
+    """The shortest move within every limit of the candidates ``ok`` at their ``ratio`` and ``rho`` (0 elsewhere);
+    with the winding inductance where it was solved with it (``l_solved``)."""
+    n = len(c)
+    min_time = np.zeros(n)
+    for lo in range(0, ok.size, BLOCK):  # in cache-sized blocks, as the kernel
+        blk = ok[lo : lo + BLOCK]
+        min_time[blk] = shortest_time(c.take(blk), eta[blk], ome[blk], ratio[blk], rho[blk], move.distance, move)
+    in_ok = np.zeros(n, dtype=bool)
+    in_ok[ok] = True
+    sel = np.flatnonzero(l_solved & in_ok)
+    if sel.size:  # with the winding inductance
+        t_l, ok_l = inductance.shortest_time(c.take(sel), ratio[sel], rho[sel], move.distance, move, min_time[sel])
+        min_time[sel] = np.where(ok_l, t_l, min_time[sel])  # (unsolved: the move without L)
+    return min_time
+
+
+def _order(move: MoveSpec, rated_power: FloatArray, peak: FloatArray, average: FloatArray, min_time: FloatArray,
+           mass: FloatArray, price: FloatArray, margin: FloatArray, feasible: np.ndarray) -> np.ndarray:  # fmt: skip
+    """The feasible candidates, best first for the objective."""
+    key = {
+        "rated": lambda: rated_power,  # the datasheet's P_m (a warm winding's is smaller)
+        "peak": lambda: peak,
+        "average": lambda: average,
+        "time": lambda: min_time,
+        "mass": lambda: np.where(np.isfinite(mass), mass, np.inf),
+        "price": lambda: np.where(np.isfinite(price), price, np.inf),
+    }[move.objective]()
+    cand = np.flatnonzero(feasible)
+    # (ties: the larger margin, to 12 digits -- an ideal gear at its range's end and the direct coupling differ by
+    # an ulp -- then the candidate's index)
+    return cand[np.lexsort((cand, -np.round(margin[cand], 12), key[cand]))]
 
 
 def other_moves(
@@ -291,13 +349,13 @@ def other_moves(
 
 
 def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
-              subset: np.ndarray | None = None, light: bool = False,
-              time_ratio: FloatArray | None = None) -> tuple[EngineResult, Candidates]:  # fmt: skip
-    """The evaluation and the candidates it was solved for.  ``time_ratio`` (one per candidate built, used at the
-    free gears): under the ``"time"`` objective, the free gear's fastest ratios already found for this move at
-    these resistance factors (``EngineResult.gear_ratio`` of an evaluation of the same candidates, e.g. the warm
-    winding's last light pass), taken instead of searching again; each candidate's search depends on its own
-    data alone, so they are the ratios the search gives."""
+              subset: np.ndarray | None = None, light: bool = False, time_ratio: FloatArray | None = None,
+              extras: dict[str, np.ndarray] | None = None) -> tuple[EngineResult, Candidates]:  # fmt: skip
+    """The evaluation and the candidates it was solved for (``extras``: see :func:`evaluate_catalog`).
+    ``time_ratio`` (one per candidate built, used at the free gears): under the ``"time"`` objective, the free
+    gear's fastest ratios already found for this move at these resistance factors (``EngineResult.gear_ratio`` of
+    an evaluation of the same candidates, e.g. the warm winding's last light pass), taken instead of searching
+    again; each candidate's search depends on its own data alone, so they are the ratios the search gives."""
     built = build(move, catalog, resistance_factor, subset)
     mi, pi, code, valid = built.motor_index, built.pair_index, built.coupling, built.valid
     unchecked, params = built.unchecked, built.params
@@ -343,22 +401,11 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
 
     # the shortest move within every limit, at the chosen ratio and rho
     ome = out.pop("ome")
-    ok = np.flatnonzero(valid) if not light else np.zeros(0, dtype=np.int64)
-    min_time = np.zeros(n)
-    for lo in range(0, ok.size, BLOCK):  # in cache-sized blocks, as the kernel
-        blk = ok[lo : lo + BLOCK]
-        min_time[blk] = shortest_time(
-            eval_params.take(blk), out["eta"][blk], ome[blk], out["gear_ratio"][blk], out["rho"][blk],
-            move.distance, move,
-        )  # fmt: skip
     l_solved = out.pop("inductance_solved") > 0.0
-    in_ok = np.zeros(n, dtype=bool)
-    in_ok[ok] = True
-    sel = np.flatnonzero(l_solved & in_ok)
-    if sel.size:  # with the winding inductance
-        t_l, ok_l = inductance.shortest_time(eval_params.take(sel), out["gear_ratio"][sel], out["rho"][sel],
-                                             move.distance, move, min_time[sel])  # fmt: skip
-        min_time[sel] = np.where(ok_l, t_l, min_time[sel])  # (unsolved: the move without L)
+    if extras is not None:
+        extras.update(ome=ome, inductance_solved=l_solved)
+    ok = np.flatnonzero(valid) if not light else np.zeros(0, dtype=np.int64)
+    min_time = _min_times(move, eval_params, ok, out["eta"], ome, out["gear_ratio"], out["rho"], l_solved)
     unchecked = np.where(l_solved, unchecked & np.uint32(~INDUCTANCE_NEGLECTED & 0xFFFFFFFF), unchecked)
     # where the move with L could not be solved (inductive.UNDERDAMPED and the like) the paper's move stands: say so
     unchecked |= np.where((params.inductance > 0.0) & ~l_solved, np.uint32(INDUCTANCE_NEGLECTED), np.uint32(0))
@@ -379,18 +426,8 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
     feasible = reasons == 0
 
     mass, price = built.mass, built.price
-    key = {
-        "rated": built.rated_power,  # the datasheet's P_m (a warm winding's is smaller)
-        "peak": out["input_power_peak"],
-        "average": out["motor_dissipation_avg"],
-        "time": out["min_move_time"],
-        "mass": np.where(np.isfinite(mass), mass, np.inf),
-        "price": np.where(np.isfinite(price), price, np.inf),
-    }[move.objective]
-    cand = np.flatnonzero(feasible)
-    # (ties: the larger margin, to 12 digits -- an ideal gear at its range's end and the direct coupling differ by
-    # an ulp -- then the candidate's index)
-    order = cand[np.lexsort((cand, -np.round(out["margin"][cand], 12), key[cand]))]
+    order = _order(move, built.rated_power, out["input_power_peak"], out["motor_dissipation_avg"],
+                   out["min_move_time"], mass, price, out["margin"], feasible)  # fmt: skip
 
     p_l = float(theory.load_power(move.distance, move.load_inertia, move.move_time))
     result = EngineResult(
