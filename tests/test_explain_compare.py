@@ -68,3 +68,48 @@ def test_utilisation_bars_are_the_limits_table() -> None:
     # the legend names drawn bars only, one per kind shown
     shown = [t.get_text() for t in ax.get_legend().get_texts()]
     assert shown == [c.get_label() for c in ax.containers if not c.get_label().startswith("_")]
+
+
+def _bisected_shortest(sm, distance: float, t_s: float, k_lim: float, i_max: float | None) -> float:
+    """The shortest optimal move as the comparison first found it: bisection in ``ln T``, one solve per step."""
+    from motorsel.core.moves import bangbang
+
+    def ok(t: float) -> bool:
+        r = bangbang.solve(sm.motor, sm.chain, distance, t, k_max=k_lim, hold=sm.forces.hold,
+                           static_friction=sm.forces.static_friction, current_max=i_max)  # fmt: skip
+        return int(r.reasons[0]) == 0 and float(r.k[0]) <= k_lim * (1.0 + 1e-12)
+
+    if not ok(t_s):
+        return math.nan
+    lo, hi = math.log(t_s) - math.log(1e3), math.log(t_s)
+    while hi - lo >= 1e-9:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if ok(math.exp(mid)) else (mid, hi)
+    return math.exp(hi)
+
+
+@pytest.mark.parametrize("move", MOVES, ids=["paper", "ball screw", "servo"])
+@pytest.mark.parametrize("row", [RE40_24V, RE40_48V, EC90_24V], ids=["RE40 24V", "RE40 48V", "EC90 24V"])
+@pytest.mark.parametrize("scale", [1.0, 0.5, 3.0])
+def test_the_shortest_optimal_move_is_the_bisections(move: MoveSpec, row: dict, scale: float,
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    """The grid search of the shortest optimal move (a few solves of 64 times each) lands where a bisection in
+    ``ln T`` (one solve per step) does, to its 1e-9, for every move the comparison asks about."""
+    import importlib
+
+    cmp = importlib.import_module("motorsel.explain.compare")  # (the package exports the function of that name)
+
+    one = _one_candidate(make_catalog([row]), 0, -1)
+    move = dataclasses.replace(move, include_flagged=True, voltage_max=move.voltage_max * scale)
+    res = evaluate(move, one)
+    calls = []
+    real = cmp._optimal_shortest
+    monkeypatch.setattr(cmp, "_optimal_shortest", lambda *a: calls.append((a, real(*a))) or calls[-1][1])
+    compare(move, one, res)
+    assert calls
+    for args, got in calls:
+        ref = _bisected_shortest(*args)
+        if math.isnan(ref):
+            assert math.isnan(got)
+        else:
+            assert got == pytest.approx(ref, rel=3e-9, abs=0.0)

@@ -34,30 +34,34 @@ PROFILES: tuple[tuple[str, prof.Profile], ...] = (
     ("trapezoid 1/3", prof.Profile(kind="trapezoid", accel_fraction=1.0 / 3.0)),
     ("triangle", prof.Profile(kind="triangle")),
 )
-_BISECT = 60
+_GRID = 64  # times per solve of the shortest optimal move's search
+_ROUNDS = 8  # most grids (each narrows the bracket 63-fold: 1e3 to 1e-9 in ln T takes 6)
 
 
 def _optimal_shortest(sm: SolvedMove, distance: float, t_s: float, k_lim: float, i_max: float | None) -> float:
     """The shortest optimal move within the supply voltage on a servo drive with the current limit ``i_max``
-    (None: none): bisection in ``ln T``."""
+    (None: none), to 1e-9 in ``ln T``: the feasible move in ``[T_s / 1000, T_s]`` found on grids of
+    :data:`_GRID` times in ``ln T``, each solved in one call and each spanning the last one's bracket around
+    the first feasible time (feasibility falls monotonically as the move gets shorter)."""
     f = sm.forces
 
-    def ok(t: float) -> bool:
+    def ok(t: np.ndarray) -> np.ndarray:
         r = bangbang.solve(sm.motor, sm.chain, distance, t, k_max=k_lim, hold=f.hold, static_friction=f.static_friction,
-                           current_max=i_max)  # fmt: skip
-        return int(r.reasons[0]) == 0 and float(r.k[0]) <= k_lim * (1.0 + 1e-12)
+                           current_max=i_max, tables=False)  # fmt: skip
+        return (r.reasons == 0) & (r.k <= k_lim * (1.0 + 1e-12))
 
-    if not ok(t_s):
+    if not bool(ok(np.array([t_s]))[0]):
         return math.nan
-    lo, hi = math.log(t_s) - math.log(1e3), math.log(t_s)
-    for _ in range(_BISECT):
-        mid = 0.5 * (lo + hi)
-        if ok(math.exp(mid)):
-            hi = mid
-        else:
-            lo = mid
+    lo, hi = math.log(t_s) - math.log(1e3), math.log(t_s)  # lo: infeasible (tested in the first grid); hi: feasible
+    for k in range(_ROUNDS):
         if hi - lo < 1e-9:
             break
+        x = np.linspace(lo, hi, _GRID + 1)[(0 if k == 0 else 1) : -1]  # (hi is known; lo too after the first)
+        good = ok(np.exp(x))
+        if k == 0 and good[0]:  # feasible down to T_s / 1000 (where the search stops)
+            return math.exp(x[0])
+        j = int(np.argmax(good)) if good.any() else x.size  # the first feasible time
+        lo, hi = (x[j - 1] if j > 0 else lo), (x[j] if j < x.size else hi)
     return math.exp(hi)
 
 
