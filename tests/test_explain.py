@@ -428,3 +428,55 @@ def test_ranking_text(cand: dict, text: str) -> None:
     from motorsel.cli.explain import ranking_text
 
     assert ranking_text(SimpleNamespace(candidate=cand)) == text
+
+
+@pytest.mark.parametrize("kind", ["gear", "gearhead", "direct"])
+def test_series_sweep_in_one_evaluation_is_one_evaluation_per_rho(kind: str, bundled_catalog) -> None:  # noqa: F811
+    """Picture 4's sweep solves one copy of the candidate per ``rho`` in a single evaluation
+    (``evaluate(..., series_ratio=...)``); every number is the one an evaluation at that ``series_value`` gives,
+    bit for bit: pick_and_place (winding inductance solved, warm winding iterated over the 200 ms cycle)."""
+    from motorsel.core import engine as eng
+    from motorsel.core.candidates import build
+    from motorsel.explain.curves import copies
+    from motorsel.explain.datasheet import _one_candidate
+    from motorsel.selection import evaluated_spec
+
+    path = Path(__file__).resolve().parents[1] / "data" / "examples" / "pick_and_place.toml"
+    spec = evaluated_spec(parse_move_text(path.read_text(encoding="utf-8"), source=str(path)))
+    cat = bundled_catalog
+    mi = int(np.flatnonzero(cat.motors.terminal_inductance > 0.0)[40])
+    pi = int(np.flatnonzero(cat.pairs.motor_index == mi)[0]) if kind == "gearhead" else -1
+    one = _one_candidate(cat, mi, pi)
+    spec = dataclasses.replace(spec, kinds=(kind,), include_flagged=True)
+    rhos = np.array([0.0, 0.3, 1.0, 2.5])
+    many = copies(one, rhos.size)
+    built = build(dataclasses.replace(spec, series_resistance="rho"), many)
+    assert len(built.motor_index) == rhos.size and np.all(built.valid)
+    swept = eng.evaluate(dataclasses.replace(spec, series_resistance="rho", series_value=0.0), many, series_ratio=rhos)
+    assert np.array_equal(swept.rho, rhos)
+    assert np.count_nonzero((swept.unchecked & eng.INDUCTANCE_NEGLECTED) == 0) == rhos.size  # solved with L
+    for j, r in enumerate(rhos):
+        each = eng.evaluate(dataclasses.replace(spec, series_resistance="rho", series_value=float(r)), one)
+        compared = 0
+        for f in dataclasses.fields(each):
+            a, b = getattr(each, f.name), getattr(swept, f.name)
+            if f.name not in ("motor_index", "pair_index", "order") and isinstance(a, np.ndarray) and a.shape == (1,):
+                compared += 1
+                assert np.array_equal(a[0], b[j], equal_nan=True), (f.name, r)
+        assert compared > 40
+        ra, rb = each.ratings, swept.ratings
+        for f in dataclasses.fields(ra):
+            a = getattr(ra, f.name)
+            if isinstance(a, np.ndarray) and a.shape == (1,):
+                assert np.array_equal(a[0], getattr(rb, f.name)[j], equal_nan=True), (f.name, r)
+
+
+def test_series_ratio_is_refused_where_it_has_no_meaning(catalog) -> None:
+    from motorsel.core import engine as eng
+    from motorsel.core.engine import AxisSpec, MoveSpec
+
+    move = MoveSpec(1.2e-4, math.pi / 2, 0.06, kinds=("direct",))
+    with pytest.raises(ValueError, match="series_ratio needs series_resistance = 'rho'"):
+        eng.evaluate(move, catalog, series_ratio=np.zeros(len(catalog.motors)))
+    with pytest.raises(ValueError, match="series_ratio is the paper engine's"):
+        eng.evaluate(dataclasses.replace(move, axis=AxisSpec()), catalog, series_ratio=np.zeros(len(catalog.motors)))

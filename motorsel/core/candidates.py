@@ -68,9 +68,11 @@ def _positive(x: FloatArray) -> np.ndarray:
 
 
 def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
-          subset: np.ndarray | None = None) -> Built:  # fmt: skip
+          subset: np.ndarray | None = None, series_ratio: FloatArray | None = None) -> Built:  # fmt: skip
     """Every candidate of ``catalog`` for ``move`` (see the module docstring); with ``subset`` (indices into
-    that layout) those alone.
+    that layout) those alone.  ``series_ratio`` (one per candidate of the layout, with ``series_resistance =
+    "rho"``): each candidate's own ``rho = R_e / R_m`` instead of the move's ``series_value`` (a sweep over
+    ``rho`` in one evaluation).
 
     ``resistance_factor`` (one per candidate, default 1): the winding resistance the move is solved at over
     ``R_25`` (a warm winding, :func:`motorsel.core.ratings.winding_factor`).  The candidate's motor is then
@@ -200,7 +202,13 @@ def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray 
     winding_limit = np.where(winding_known, t_max_w - move.ambient, np.inf)
 
     r_clean = clean(r_m)
-    if move.series_resistance == "rho":
+    if series_ratio is not None:
+        if move.series_resistance != "rho":
+            raise ValueError(f"build: series_ratio needs series_resistance = 'rho', not {move.series_resistance!r}")
+        rho_in = np.array(np.broadcast_to(np.asarray(series_ratio, dtype=np.float64), (n,)))
+        if not np.all(np.isfinite(rho_in) & (rho_in >= 0.0)):
+            raise ValueError("build: series_ratio must be finite and >= 0")
+    elif move.series_resistance == "rho":
         rho_in = np.full(n, float(move.series_value))
     elif move.series_resistance == "ohm":
         rho_in = float(move.series_value) / r_clean

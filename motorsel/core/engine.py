@@ -177,7 +177,7 @@ alone, (the paper's engine) the shortest moves of every candidate alone; False: 
 (the reference of ``tests/test_warm_winding.py``, bit-identical)."""
 
 
-def evaluate(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
+def evaluate(move: MoveSpec, catalog: CatalogArrays, *, series_ratio: FloatArray | None = None) -> EngineResult:
     """Evaluate every candidate of ``catalog`` for ``move`` and rank the feasible ones.
 
     Parameters
@@ -186,6 +186,10 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
         The move, the drive limits and the objective (SI).
     catalog : CatalogArrays
         Motors and compatible motor-gearhead pairs (SI, nan = not given).
+    series_ratio : array, optional
+        The paper's engine with ``series_resistance = "rho"``: each candidate's own ``rho = R_e / R_m`` (one
+        per candidate of :func:`motorsel.core.candidates.build`'s layout) instead of ``series_value``: a sweep
+        over ``rho`` in one evaluation (``explain``'s picture 4).
 
     Returns
     -------
@@ -193,30 +197,35 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays) -> EngineResult:
         Arrays over all candidates built (see :class:`EngineResult` for the layout) and ``order``, the
         feasible candidates best first.
     """
-    res, _ = _warm(move, catalog)
+    if series_ratio is not None and not uses_paper_engine(move):
+        raise ValueError("evaluate: series_ratio is the paper engine's (a real axis takes series_value alone)")
+    res, _ = _warm(move, catalog, series_ratio)
     return res
 
 
 def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, subset: np.ndarray | None = None,
            light: bool = False, time_ratio: FloatArray | None = None,
            free_ratios: FloatArray | None = None, ratio_start: FloatArray | None = None,
-           extras: dict[str, np.ndarray] | None = None) -> EngineResult:  # fmt: skip
+           extras: dict[str, np.ndarray] | None = None,
+           series_ratio: FloatArray | None = None) -> EngineResult:  # fmt: skip
     """One evaluation with the winding at ``factor`` times ``R_25`` (None: cold), of the candidates ``subset``
     (None: all), without ``min_move_time`` if ``light``; the paper engine's free gears at ``time_ratio`` if given
     (the ``"time"`` objective's ratios already found at these factors, see
     :func:`motorsel.core.engine_kernel.evaluate_catalog`); a real axis's free gears at ``free_ratios`` if given
     and its free gears' searches started from ``ratio_start`` (:func:`motorsel.core.engine_axis.evaluate_axis`);
-    the paper engine's ``extras`` filled (:func:`motorsel.core.engine_kernel.evaluate_catalog`)."""
+    the paper engine's ``extras`` filled and its candidates' own ``series_ratio`` (:func:`motorsel.core.
+    engine_kernel.evaluate_catalog`)."""
     if not uses_paper_engine(move):
         from motorsel.core.engine_axis import evaluate_axis
 
         # the servo move and the prescribed profiles are the loaded engine's; without an axis on the paper's
         # lossless bare inertia
         return evaluate_axis(as_axis(move), catalog, factor, subset, light, free_ratios, ratio_start)
-    return evaluate_catalog(move, catalog, factor, subset, light, time_ratio, extras)
+    return evaluate_catalog(move, catalog, factor, subset, light, time_ratio, extras, series_ratio)
 
 
-def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatArray | None]:
+def _warm(move: MoveSpec, catalog: CatalogArrays,
+          series_ratio: FloatArray | None = None) -> tuple[EngineResult, FloatArray | None]:  # fmt: skip
     """The evaluation at the warm winding and the resistance factor it was solved at (None: cold, ``R_25``).
 
     With a dwell every candidate's move is solved again at ``R(T) / R_25`` of the temperature its own cycle
@@ -227,10 +236,10 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
     fixed = move.winding_temperature
     if fixed is not None:  # every candidate at that temperature
         factor = np.asarray(thermal.resistance_at(1.0, fixed), dtype=np.float64)
-        res = _solve(move, catalog, factor)
+        res = _solve(move, catalog, factor, series_ratio=series_ratio)
         return dataclasses.replace(res, ratings=_ratings(move, catalog, res, factor)), factor
     if not move.repeats:  # a single move: the datasheet's R_25
-        res = _solve(move, catalog, None)
+        res = _solve(move, catalog, None, series_ratio=series_ratio)
         return dataclasses.replace(res, ratings=_ratings(move, catalog, res, None)), None
     built = build(move, catalog)
     mi = built.motor_index
@@ -244,7 +253,7 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
     axis = not uses_paper_engine(move)
     merge = MERGE_PASSES  # each pass into ``res``
     extras: dict[str, np.ndarray] | None = None if axis or not merge else {}  # (the paper engine's, merged too)
-    res = _solve(move, catalog, f, light=True, extras=extras)
+    res = _solve(move, catalog, f, light=True, extras=extras, series_ratio=series_ratio)
     # the paper engine under the "time" objective: the fastest ratios at each candidate's last factor, which the
     # final pass (at the same factors) takes rather than searching again
     fast = res.gear_ratio.copy() if move.objective == "time" and not merge else None
@@ -267,7 +276,8 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
         f_old[act], g_old[act] = fa, ga
         f[act] = nxt
         ex: dict[str, np.ndarray] | None = None if extras is None else {}
-        sub = _solve(move, catalog, f, act, light=True, ratio_start=last[act] if axis else None, extras=ex)
+        sub = _solve(move, catalog, f, act, light=True, ratio_start=last[act] if axis else None, extras=ex,
+                     series_ratio=series_ratio)
         last[act] = sub.gear_ratio
         g[act] = ratings.winding_factor(_ratings(move, catalog, sub, f[act]), r25[act], t_max[act])
         if merge:
@@ -279,7 +289,7 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
     if merge and extras is not None:  # the paper's: every candidate as last solved, its shortest move added
         from motorsel.core.engine_kernel import with_min_move_time
 
-        res = with_min_move_time(move, catalog, f, res, extras)
+        res = with_min_move_time(move, catalog, f, res, extras, series_ratio)
     elif merge:  # every candidate as last solved, at its final factor; the shortest move of the feasible ones
         fe = np.flatnonzero(res.feasible)
         # each at the factor of its last light pass: the free gears' ratios of that pass, not searched again
@@ -289,7 +299,7 @@ def _warm(move: MoveSpec, catalog: CatalogArrays) -> tuple[EngineResult, FloatAr
 
         res = dataclasses.replace(res, order=fe[top.order], fit=refit(built, res))  # (fit: the motor's free gear)
     else:
-        res = _solve(move, catalog, f, time_ratio=fast, free_ratios=last if axis else None)
+        res = _solve(move, catalog, f, time_ratio=fast, free_ratios=last if axis else None, series_ratio=series_ratio)
     return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
 
 

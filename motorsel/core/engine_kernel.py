@@ -249,21 +249,23 @@ def _positive(x: FloatArray) -> np.ndarray:
 
 def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
                      subset: np.ndarray | None = None, light: bool = False, time_ratio: FloatArray | None = None,
-                     extras: dict[str, np.ndarray] | None = None) -> EngineResult:  # fmt: skip
+                     extras: dict[str, np.ndarray] | None = None,
+                     series_ratio: FloatArray | None = None) -> EngineResult:  # fmt: skip
     """Implementation of :func:`motorsel.core.engine.evaluate` (the winding at ``resistance_factor`` times
     ``R_25``, the candidates ``subset`` alone, see :func:`motorsel.core.candidates.build`; ``light``: without
     ``min_move_time``; ``time_ratio``: see :func:`_evaluate`).  ``extras`` (a dict, or None): filled with what
     :func:`with_min_move_time` needs besides the result, per candidate (``ome``: ``1 - eta`` as the kernel
-    formed it; ``inductance_solved``)."""
-    return _evaluate(move, catalog, resistance_factor, subset, light, time_ratio, extras)[0]
+    formed it; ``inductance_solved``).  ``series_ratio``: see :func:`motorsel.core.candidates.build`."""
+    return _evaluate(move, catalog, resistance_factor, subset, light, time_ratio, extras, series_ratio)[0]
 
 
 def with_min_move_time(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None,
-                       res: EngineResult, extras: dict[str, np.ndarray]) -> EngineResult:  # fmt: skip
+                       res: EngineResult, extras: dict[str, np.ndarray],
+                       series_ratio: FloatArray | None = None) -> EngineResult:  # fmt: skip
     """``res`` (light evaluations of every candidate, each at its own ``resistance_factor``, with their ``extras``)
     with ``min_move_time`` and ``order`` as the full evaluation at those factors gives them: the same numbers
     (each candidate's depend on its own data alone), without solving every move again."""
-    built = build(move, catalog, resistance_factor)
+    built = build(move, catalog, resistance_factor, series_ratio=series_ratio)
     params, valid = built.params, built.valid
     eval_params = params
     if move.objective == "time":  # the free gears at their fastest ratios, as _evaluate takes them
@@ -350,13 +352,14 @@ def other_moves(
 
 def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,
               subset: np.ndarray | None = None, light: bool = False, time_ratio: FloatArray | None = None,
-              extras: dict[str, np.ndarray] | None = None) -> tuple[EngineResult, Candidates]:  # fmt: skip
+              extras: dict[str, np.ndarray] | None = None,
+              series_ratio: FloatArray | None = None) -> tuple[EngineResult, Candidates]:  # fmt: skip
     """The evaluation and the candidates it was solved for (``extras``: see :func:`evaluate_catalog`).
     ``time_ratio`` (one per candidate built, used at the free gears): under the ``"time"`` objective, the free
     gear's fastest ratios already found for this move at these resistance factors (``EngineResult.gear_ratio`` of
     an evaluation of the same candidates, e.g. the warm winding's last light pass), taken instead of searching
     again; each candidate's search depends on its own data alone, so they are the ratios the search gives."""
-    built = build(move, catalog, resistance_factor, subset)
+    built = build(move, catalog, resistance_factor, subset, series_ratio)
     mi, pi, code, valid = built.motor_index, built.pair_index, built.coupling, built.valid
     unchecked, params = built.unchecked, built.params
     n, rho_in = len(mi), params.rho_input

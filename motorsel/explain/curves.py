@@ -309,22 +309,35 @@ def min_time_at_ratio(spec: eng.MoveSpec, ratios: F, inertia: float, t_m_star: f
     return theory.time_for_distance(spec.distance, eta, t_m_star, n_inf_star / g)
 
 
+def copies(one: CatalogArrays, n: int) -> CatalogArrays:
+    """``n`` copies of the one motor of ``one`` and of its pair (if any), pair ``j`` on motor ``j``: each
+    coupling's candidates in copy order (:func:`motorsel.core.candidates.build`)."""
+    idx = np.zeros(n, dtype=np.int64)
+
+    def rep(arrays):  # type: ignore[no-untyped-def]
+        return dataclasses.replace(arrays, **{f.name: np.asarray(getattr(arrays, f.name))[idx]
+                                              for f in dataclasses.fields(arrays)})  # fmt: skip
+
+    pairs = one.pairs
+    if len(pairs):
+        pairs = dataclasses.replace(rep(pairs), motor_index=np.arange(n, dtype=np.int64))
+    return CatalogArrays(motors=rep(one.motors), pairs=pairs)
+
+
 def series_sweep(spec: eng.MoveSpec, one: CatalogArrays, kind: str, cand: dict[str, Any], n: int = 61) -> dict:
     """Picture 4: the engine's required rated power and motor dissipation against ``rho = R_e / R_m``.
 
     Each point is :func:`motorsel.core.engine.evaluate` of the candidate at that ``rho`` (a free gear is
-    re-optimised at each ``rho``, as the engine would).
+    re-optimised at each ``rho``, as the engine would): all in one evaluation, of one copy of the candidate per
+    ``rho`` (each candidate's numbers are its own: the same as one evaluation per ``rho``).
     """
     rho_c = float(cand["rho"])
     top = max(5.0, 2.0 * rho_c)
     rhos = np.unique(np.concatenate([np.linspace(0.0, top, n), [rho_c]]))
-    out = {k: np.empty(rhos.size) for k in ("required_rated_power", "motor_dissipation_avg", "voltage",
-                                             "input_power_avg", "peak_current")}  # fmt: skip
-    for j, r in enumerate(rhos):
-        s = dataclasses.replace(spec, kinds=(kind,), series_resistance="rho", series_value=float(r))
-        e = eng.evaluate(s, one)
-        for key, arr in out.items():
-            arr[j] = float(getattr(e, key)[0])
+    s = dataclasses.replace(spec, kinds=(kind,), series_resistance="rho", series_value=0.0)
+    e = eng.evaluate(s, copies(one, rhos.size), series_ratio=rhos)
+    keys = ("required_rated_power", "motor_dissipation_avg", "voltage", "input_power_avg", "peak_current")
+    out = {k: np.array(getattr(e, k), dtype=np.float64) for k in keys}
     res_diss = out["input_power_avg"] - out["motor_dissipation_avg"] * (
         1.0 if spec.dwell is None else (spec.move_time + spec.dwell) / spec.move_time
     )
