@@ -13,7 +13,7 @@ Sizes (motors, pairs): (2,000, 10,000), (20,000, 100,000), (200,000, 1,000,000),
 
 For each database and example: the whole process ``motorsel rank EXAMPLE --db URL --top 10``, wall time
 (median of ``--repeat`` runs after one untimed run that fills the bytecode cache, as ``bench_rank.py``) and the
-child's peak resident memory (``os.wait4``), against the floor ``python -c "import numpy, sqlalchemy"`` timed in
+process's own peak resident memory (``VmHWM``), against the floor ``python -c "import numpy, sqlalchemy"`` timed in
 the same run.  With ``--pg URL`` (a PostgreSQL server database the user may create databases from, e.g. the one
 ``scripts/pg-start.sh`` prints) every size is also built and ranked on PostgreSQL, in databases
 ``motorsel_scale_*`` dropped at the end.  ``--stages`` prints where the time of the largest rank goes.
@@ -41,7 +41,7 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "benchmarks"))
-from bench_rank import _motorsel, _stages  # noqa: E402  (the same way of timing a process)
+from bench_rank import _motorsel, _stages  # noqa: E402  (the same stages)
 
 SIZES = ((2_000, 10_000), (20_000, 100_000), (200_000, 1_000_000))
 EXAMPLES = ("pick_and_place", "ball_screw_axis")
@@ -57,22 +57,48 @@ def _env(tmp: Path) -> dict[str, str]:
     return env
 
 
-def _run(cmd: list[str], env: dict[str, str]) -> tuple[float, float]:
-    """Wall seconds and peak RSS [MB] of one run of ``cmd`` (that child alone)."""
+# The child's own peak RSS: ``VmHWM`` of /proc/self/status at its exit (per address space: it starts afresh at
+# exec).  ``ru_maxrss`` (wait4, getrusage) would not do: Linux carries the pre-exec high-water mark into it, and a
+# child forked or vforked from this process (grown by the catalogues it built) starts at this process's size.
+_WRAP = """
+import sys
+try:
+    from motorsel.cli import main
+    main()
+finally:
+    with open("/proc/self/status") as fh:
+        hwm = [line.split()[1] for line in fh if line.startswith("VmHWM:")]
+    sys.stderr.write(f"\\nVmHWM {hwm[0] if hwm else -1}\\n")
+"""
+
+
+def _run(args: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """Wall seconds and peak RSS [MB] of one ``motorsel ARGS`` process (``python -c`` running its entry point,
+    as the installed ``motorsel`` script does, and reporting its peak RSS)."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, cwd=REPO)
-    _, status, usage = os.wait4(proc.pid, 0)
+    proc = subprocess.run([sys.executable, "-c", _WRAP, *args], env=env, stdout=subprocess.DEVNULL,
+                          stderr=subprocess.PIPE, text=True, cwd=REPO, check=False)  # fmt: skip
     wall = time.perf_counter() - t0
-    proc.returncode = os.waitstatus_to_exitcode(status)
-    err = proc.stderr.read().decode() if proc.stderr else ""
     if proc.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode}):\n{err}")
-    return wall, usage.ru_maxrss / 1024.0  # (Linux: kilobytes)
+        raise SystemExit(f"motorsel {' '.join(args)} failed ({proc.returncode}):\n{proc.stderr}")
+    hwm = [line.split()[1] for line in proc.stderr.splitlines() if line.startswith("VmHWM ")]
+    return wall, int(hwm[-1]) / 1024.0 if hwm else float("nan")
 
 
-def _timed(cmd: list[str], env: dict[str, str], repeat: int) -> tuple[float, float]:
-    _run(cmd, env)  # untimed: fills the bytecode cache (and the OS's file cache)
-    runs = [_run(cmd, env) for _ in range(repeat)]
+def _floor(env: dict[str, str], repeat: int) -> float:
+    cmd = [sys.executable, "-c", "import numpy, sqlalchemy"]
+    subprocess.run(cmd, env=env, check=True)
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, env=env, check=True)
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _timed(args: list[str], env: dict[str, str], repeat: int) -> tuple[float, float]:
+    _run(args, env)  # untimed: fills the bytecode cache (and the OS's file cache)
+    runs = [_run(args, env) for _ in range(repeat)]
     return statistics.median(r[0] for r in runs), max(r[1] for r in runs)
 
 
@@ -139,6 +165,20 @@ def _synthesise(url: str, motors: int, pairs: int, seed: int = 12) -> None:
         engine.dispose()
 
 
+def _counts(url: str) -> tuple[int, int]:
+    from sqlalchemy import text
+
+    from motorsel.catalog.connection import make_engine
+
+    engine = make_engine(url)
+    try:
+        with engine.connect() as conn:
+            return tuple(int(conn.execute(text(f"SELECT count(*) FROM {t}")).scalar_one())  # type: ignore[return-value]
+                         for t in ("motors", "compatibility"))  # fmt: skip
+    finally:
+        engine.dispose()
+
+
 def _pg_database(server: str, name: str, drop_only: bool = False) -> str:
     """A fresh database ``name`` on the server of ``server`` (a URL of one of its databases); its URL."""
     from sqlalchemy import create_engine, text
@@ -168,9 +208,9 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp())
     env = _env(tmp)
     backends = [("sqlite", None), *([("postgresql", args.pg)] if args.pg else [])]
-    floor = _timed([sys.executable, "-c", "import numpy, sqlalchemy"], env, args.repeat)
-    print(f"floor (python -c 'import numpy, sqlalchemy'): {floor[0]:.3f} s, {floor[1]:.0f} MB; "
-          f"median of {args.repeat}, peak RSS the largest")  # fmt: skip
+    floor = _floor(env, args.repeat)
+    print(f"floor (python -c 'import numpy, sqlalchemy'): {floor:.3f} s; median of {args.repeat}, "
+          "peak RSS the largest (the process's own: VmHWM)")  # fmt: skip
     print(f"{'backend':10} {'motors':>7} {'pairs':>9} {'candidates':>10} {'example':16} {'wall s':>7} "
           f"{'x floor':>7} {'peak MB':>8} {'build s':>7}")  # fmt: skip
     made: list[str] = []
@@ -188,15 +228,11 @@ def main() -> None:
                 if motors is not None:
                     _synthesise(url, motors, pairs)
                 build = time.perf_counter() - t0
-                from motorsel.selection import load_catalog
-
-                cat = load_catalog(url)
-                n_m, n_p = len(cat.motors), len(cat.pairs)
-                del cat
+                n_m, n_p = _counts(url)
                 for ex in examples:
-                    wall, rss = _timed([*_motorsel(), "rank", str(ex), "--db", url, "--top", "10"], env, args.repeat)
+                    wall, rss = _timed(["rank", str(ex), "--db", url, "--top", "10"], env, args.repeat)
                     print(f"{backend:10} {n_m:7d} {n_p:9d} {2 * n_m + n_p:10d} {ex.stem:16} {wall:7.2f} "
-                          f"{wall / floor[0]:7.1f} {rss:8.0f} {build:7.1f}", flush=True)  # fmt: skip
+                          f"{wall / floor:7.1f} {rss:8.0f} {build:7.1f}", flush=True)  # fmt: skip
             if args.stages and examples:  # the last (largest) database of this backend
                 print(f"\nstages of {examples[0].stem} on the last {backend} database, in one process:")
                 print(_stages(examples[0], env, url), flush=True)
