@@ -10,23 +10,24 @@ nothing, is never run by the tests.
 
     python benchmarks/bench_inductance.py [--repeat 3]
 
-Measured on the 2-core development machine (shared with other jobs, +-30 %), 2026-12-21, best of 2, s per
-evaluate (CPU), after the shortest move with ``L`` became a Newton step with the paper's slope and secant steps
-(it was 1.82 s for pick_and_place with a bracket and Illinois from the start):
+Measured on the 2-core development machine (shared with other jobs, +-30 %), 2026-12-21, best of 3, s per
+evaluate (CPU), the code before and after the underdamped continuation's 4x steps and the warm winding's merged
+passes (one shortest move per candidate instead of a last full pass), run twice each, interleaved (the code before
+had itself been 1.82 s for pick_and_place before the shortest move with ``L`` became Newton and secant steps):
 
-==================================  ======  ======  ======  =========================================
-example                             with L  L = 0   ratio   solved with L / free ratios chosen again
-==================================  ======  ======  ======  =========================================
-pick_and_place (gearhead, direct)   1.47    0.33    4.4x    83110 / 0 (the example ranks buyable parts)
-disk_drive_seek                     0.39    0.006   65x     2014 / 1007
-direct_drive_table                  0.41    0.007   55x     980 / 0 (direct drive only)
-series_resistance_slow_move         0.18    0.018   10x     980 / 0
-==================================  ======  ======  ======  =========================================
+==================================  ===========  ======  =======  =========================================
+example                             before       with L  L = 0    solved with L / free ratios chosen again
+==================================  ===========  ======  =======  =========================================
+pick_and_place (gearhead, direct)   1.51-1.57    1.11    0.30     83110 / 0 (the example ranks buyable parts)
+disk_drive_seek                     0.47         0.25    0.008    2014 / 1007
+direct_drive_table                  0.56         0.24    0.010    980 / 0 (direct drive only)
+series_resistance_slow_move         0.25-0.26    0.16    0.027    980 / 0
+==================================  ===========  ======  =======  =========================================
 
 The inductive solver runs at about 3.6e4 moves/s (against 1.8e4/s before this change: the root iterations now
 work on the unconverged candidates only, ``es`` evaluates one damping branch where all share it, and each
 underdamped candidate continues in ``L`` over its own number of steps).  The paper's move is closed form, so
-the ratio is large where few candidates are evaluated; pick-and-place's 1.9 s is the case that matters.
+the ratio is large where few candidates are evaluated; pick-and-place's 1.1 s is the case that matters.
 Next steps: fewer passes of the warm iteration on the ``L`` candidates, and a warm start of the switch instants
 from the previous pass.
 """
