@@ -20,6 +20,7 @@ from selection_helpers import bundled_catalog, bundled_db_url  # noqa: F401
 
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.core.engine import THERMAL, MoveSpec, evaluate
+from motorsel.core.spec import COUPLINGS
 from motorsel.selection import _subset
 
 MOVE = MoveSpec(1.2e-4, math.pi / 2, 0.06, kinds=("gear", "direct"), dwell=0.14, ambient=313.15, voltage_max=48.0)
@@ -103,11 +104,12 @@ def _arrays(obj: object, path: str = "res") -> dict[str, np.ndarray]:
     return {}
 
 
-@pytest.mark.parametrize(("example", "objective"), [
-    ("cycle_vertical_lift", None), ("belt_axis", None),  # real axes
-    ("pick_and_place", None), ("pick_and_place", "time"), ("pick_and_place", "peak"),  # the paper's engine
+@pytest.mark.parametrize(("example", "objective", "dwell"), [
+    ("cycle_vertical_lift", None, None), ("belt_axis", None, None),  # real axes
+    ("pick_and_place", None, None), ("pick_and_place", "time", None), ("pick_and_place", "peak", None),  # paper's
+    ("series_resistance_slow_move", None, 0.5),  # the paper's engine, the "auto" resistor sized at every pass
 ])  # fmt: skip
-def test_merged_passes_are_the_full_last_pass(example: str, objective: str | None,
+def test_merged_passes_are_the_full_last_pass(example: str, objective: str | None, dwell: float | None,
                                               bundled_catalog: CatalogArrays,  # noqa: F811
                                               monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
     """The warm winding's passes merged into one result (real axes: the last pass on the feasible candidates
@@ -123,6 +125,8 @@ def test_merged_passes_are_the_full_last_pass(example: str, objective: str | Non
     move = selection.evaluated_spec(parse_move_text(path.read_text(encoding="utf-8"), source=str(path)))
     if objective is not None:
         move = dataclasses.replace(move, objective=objective)
+    if dwell is not None:
+        move = dataclasses.replace(move, dwell=dwell)
     rng = np.random.default_rng(5)
     keep = np.zeros(len(bundled_catalog.pairs), dtype=bool)
     keep[rng.choice(len(bundled_catalog.pairs), 3000, replace=False)] = True
@@ -134,7 +138,9 @@ def test_merged_passes_are_the_full_last_pass(example: str, objective: str | Non
     assert len(calls) >= 3 and calls[:2] == [True, False]  # the first pass, then passes on the moving ones
     monkeypatch.setattr(engine, "MERGE_PASSES", False)
     full = evaluate(move, cat)
-    assert merged.feasible.sum() >= 10 and set(merged.coupling) == {0, 1, 2}
+    assert merged.feasible.sum() >= 10 and set(merged.coupling) == {COUPLINGS.index(k) for k in move.kinds}
+    if move.series_resistance == "auto":
+        assert np.count_nonzero(merged.rho > 0.0) > 10  # resistors sized
     if move.axis is None:  # the shortest moves of infeasible candidates too, many with the inductance
         assert np.count_nonzero((merged.min_move_time > 0.0) & ~merged.feasible) > 100
         assert np.count_nonzero((merged.unchecked & INDUCTANCE_NEGLECTED) == 0) > 1000
