@@ -1,7 +1,7 @@
 """Shared test fixtures.
 
 Every test runs with its own data directory and default database, so nothing touches the user's real
-``motorsel`` data directory.
+``motorsel`` data directory, and without the invoking shell's ``COLUMNS`` / ``LINES``.
 """
 
 from __future__ import annotations
@@ -22,6 +22,10 @@ def _isolated_data_dir(tmp_path_factory: pytest.TempPathFactory, monkeypatch: py
     monkeypatch.setenv("XDG_DATA_HOME", str(home / "data"))
     monkeypatch.setenv("MOTORSEL_DATA_DIR", str(home / "motorsel"))
     monkeypatch.delenv("MOTORSEL_DB", raising=False)
+    # the width of captured output is motorsel's own (180 columns when not a terminal) unless a test sets
+    # COLUMNS: a shell's COLUMNS, or the 80 x 24 that pytest-xdist gives its workers, must not narrow it
+    monkeypatch.delenv("COLUMNS", raising=False)
+    monkeypatch.delenv("LINES", raising=False)
 
 
 def postgres_url() -> str | None:

@@ -46,9 +46,9 @@ def test_quick_start_is_two_commands_and_the_second_is_what_ci_runs() -> None:
     assert "pip install ." in install_run and "motorsel rank data/examples/" in install_run
     example = install_run.split("motorsel rank ")[1].split()[0]
     assert (REPO / example).is_file()
-    assert "pip install -e '.[test]'" in install_test and install_test.endswith("python -m pytest -q")
+    assert "pip install -e '.[test]'" in install_test and install_test.endswith("python -m pytest -q -n auto")
     ci = (REPO / ".ci" / "run").read_text(encoding="utf-8")
-    assert "pip install -q -e '.[test]'" in ci and 'python" -m pytest -q' in ci
+    assert "pip install -q -e '.[test]'" in ci and 'python" -m pytest -q -n auto' in ci
 
 
 def test_the_tour_shows_every_command_group() -> None:
