@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 from engine_helpers import MAXON_ROWS, make_catalog, random_catalog
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 from hypothesis_helpers import log_floats
 from scipy.optimize import minimize_scalar
@@ -133,6 +133,8 @@ def test_more_series_resistance_never_raises_required_rated_power(mv, rhos, obje
 
 @SETTINGS
 @given(feasible_moves, st.sampled_from(OBJECTIVES), st.sampled_from([None, 24.0]), st.sampled_from([None, 10.0]))
+# two couplings of one motor whose margins differ by 1e-13 but agree to 12 digits (found by hypothesis)
+@example(mv={"load_inertia": 0.0001, "distance": 0.05, "move_time": 2.0}, objective="rated", vmax=None, imax=10.0)
 def test_ranking_order_matches_its_key(mv, objective, vmax, imax) -> None:
     cat = random_catalog(40, 3, seed=7, complete=False)
     res = evaluate(MoveSpec(**mv, objective=objective, voltage_max=vmax, current_max=imax, dwell=0.1), cat)
@@ -147,7 +149,7 @@ def test_ranking_order_matches_its_key(mv, objective, vmax, imax) -> None:
         "mass": np.where(np.isnan(res.mass), np.inf, res.mass),
         "price": np.where(np.isnan(res.price), np.inf, res.price),
     }[objective][res.order]
-    margin = res.margin[res.order]
+    margin = np.round(res.margin[res.order], 12)  # ties broken by the margin to 12 digits, as the order does
     assert np.all(key[1:] >= key[:-1])
     ties = key[1:] == key[:-1]
     assert np.all(np.diff(margin)[ties] <= 0)
