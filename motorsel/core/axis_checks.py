@@ -42,7 +42,8 @@ from motorsel.core.spec import (
 )
 from motorsel.core.transmission import Chain, axis_chain
 
-_BISECT = 60  # most Illinois / bisection steps in ln T for min_move_time (to a width of 1e-10)
+_BISECT = 60  # most steps of the boundary search (:func:`_boundary`; from a bracket of width 4 to 1e-10, 44)
+_SLACK = 8.0  # steps the boundary search may take beyond bisection's (the ITP projection's n0: room for the secant)
 
 
 class Setup:
@@ -311,30 +312,49 @@ def _headroom(c: dict, bits: int) -> FloatArray:
     return math.log1p(LIMIT_RTOL) - np.log1p(-np.minimum(h, 1.0 - 1e-9))
 
 
-def _illinois(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: FloatArray, width: float) -> FloatArray:
-    """The boundary between ``lo`` (fails) and ``hi`` (passes) of ``check(at, x) -> (passes, headroom)``: the
-    Illinois method on the headroom, the bracket kept by ``passes`` itself (bisection where the headroom
-    does not change sign across it); returns the passing end once the bracket is ``width`` wide or the
-    headroom there is zero to its rounding."""
+def _boundary(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: FloatArray, width: float) -> FloatArray:
+    """The boundary between ``lo`` (fails) and ``hi`` (passes) of ``check(at, x) -> (passes, headroom)``, to a
+    bracket ``width`` wide.  Regula falsi on the headroom with the Anderson-Bjorck rule (when the same end is
+    replaced twice in a row, the retained end's headroom is scaled by ``1 - f / f_b``, or by 1/2 where that is
+    not positive), each point projected into a window around the midpoint that shrinks as bisection's bracket
+    would (the ITP method's projection, Oliveira and Takahashi, ACM TOMS 47(1), 2020): as fast as the secant
+    on a smooth headroom, never more than ``_SLACK`` steps more than bisection whatever its shape.  The bracket
+    is kept by ``passes`` itself (where the headroom does not change sign across it, the midpoint).  Returns the
+    passing end once the bracket is ``width`` wide or the headroom there is zero to its rounding; a failing end whose
+    headroom is zero to its rounding is the boundary too: the next point is then ``width / 2`` above it.  Those
+    two tests read the headroom each end was checked with, never the scaled one."""
     lo, hi, f_lo, f_hi = lo.copy(), hi.copy(), f_lo.copy(), f_hi.copy()
+    g_lo, g_hi = f_lo.copy(), f_hi.copy()  # the headroom as checked (f_lo, f_hi: as scaled)
+    eps = 0.5 * width
+    with np.errstate(divide="ignore", invalid="ignore"):
+        n_max = np.ceil(np.log2(np.maximum((hi - lo) / width, 1.0))) + _SLACK  # bisection's steps and a slack
     side = np.zeros(lo.shape, dtype=np.int8)
     act = np.arange(lo.shape[0])
-    for _ in range(_BISECT):
+    for j in range(_BISECT):
         # (a passing end whose headroom is zero to its rounding, of either sign: the boundary itself; bisecting
         # on would only try failing points below it)
-        act = act[((hi[act] - lo[act]) > width) & ~(np.abs(f_hi[act]) <= 1e-13)]
+        act = act[((hi[act] - lo[act]) > width) & ~(np.abs(g_hi[act]) <= 1e-13)]
         if act.size == 0:
             break
         lw, h, fl, fh = lo[act], hi[act], f_lo[act], f_hi[act]
-        with np.errstate(divide="ignore", invalid="ignore"):
+        half = 0.5 * (lw + h)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             sec = (lw * fh - h * fl) / (fh - fl)
-        usable = (fl < 0.0) & (fh > 0.0) & (sec > lw) & (sec < h)
-        mid = np.where(usable, sec, 0.5 * (lw + h))
+            r = np.maximum(eps * np.exp2(n_max[act] - j) - 0.5 * (h - lw), 0.0)
+        usable = (fl < 0.0) & (fh > 0.0) & np.isfinite(sec) & (sec > lw) & (sec < h)
+        mid = np.where(usable, np.clip(sec, half - r, half + r), half)
+        mid = np.where(np.abs(g_lo[act]) <= 1e-13, np.minimum(lw + eps, mid), mid)
         ok, f = check(act, mid)
         sd = side[act]
-        # Illinois: halve the retained end's headroom when the same end is replaced twice in a row
-        f_lo[act] = np.where(ok, np.where(sd == 1, 0.5 * fl, fl), f)
-        f_hi[act] = np.where(ok, f, np.where(sd == -1, 0.5 * fh, fh))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            m_lo = 1.0 - f / fh  # (hi replaced by mid again, lo retained; fh is the last step's, as checked)
+            m_hi = 1.0 - f / fl
+        m_lo = np.where(np.isfinite(m_lo) & (m_lo > 0.0), m_lo, 0.5)
+        m_hi = np.where(np.isfinite(m_hi) & (m_hi > 0.0), m_hi, 0.5)
+        f_lo[act] = np.where(ok, np.where(sd == 1, m_lo * fl, fl), f)
+        f_hi[act] = np.where(ok, f, np.where(sd == -1, m_hi * fh, fh))
+        g_lo[act] = np.where(ok, g_lo[act], f)
+        g_hi[act] = np.where(ok, f, g_hi[act])
         hi[act] = np.where(ok, mid, h)
         lo[act] = np.where(ok, lw, mid)
         side[act] = np.where(ok, 1, -1)
@@ -345,9 +365,22 @@ _ALL_LIMITS = (VOLTAGE | CURRENT | SPEED | GEARHEAD_TORQUE | GEARHEAD_CONTINUOUS
                | CURRENT_LIMITED)
 
 
-def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10) -> FloatArray:
-    """The shortest move within every limit (the candidates are feasible at ``T_s``): :func:`_illinois` in
-    ``ln T`` on the headroom of the tightest limit, to a ``width`` in ``ln T`` (the passing end)."""
+def headroom_at(c: dict, at: np.ndarray) -> dict:
+    """What :func:`shortest` reads of :func:`checks`'s result ``c`` (the reasons and each limit's headroom), at
+    the positions ``at``."""
+    return {"reasons": c["reasons"][at], "headroom": {bit: h[at] for bit, h in c["headroom"].items()}}
+
+
+def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10, at_ts: dict | None = None) -> FloatArray:
+    """The shortest move within every limit (the candidates are feasible at ``T_s``): :func:`_boundary` in
+    ``ln T`` on the headroom of the tightest limit, to a ``width`` in ``ln T`` (the passing end).
+
+    ``at_ts``: :func:`checks` of these candidates at ``T_s`` if already made (its headroom is the bracket's
+    passing end).  The failing end: each limit's value grows at least as fast as ``T^(-1/2)`` as the move
+    shortens (the speed as ``1/T``, the voltage, current and heat faster; a load's share slows the growth), so
+    the headroom ``h`` at ``T_s`` puts the boundary above ``ln T_s - 2 h``, tried first; where that still passes,
+    the secant through the two passing points extrapolated twice as far (at least 0.1 and at most ``ln 50`` in
+    ``ln T``)."""
     ts = s.move.move_time
     n = ratio.shape[0]
     idx = sub.idx
@@ -358,17 +391,23 @@ def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10) -> Flo
 
     hi = np.full(n, math.log(ts))
     all_ = np.arange(n)
-    _, f_hi = check(all_, hi)
-    lo = hi - math.log(50.0)
+    f_hi = _headroom(at_ts, _ALL_LIMITS) if at_ts is not None else check(all_, hi)[1]
+    wide = math.log(50.0)
+    step = np.clip(2.0 * np.where(np.isfinite(f_hi), f_hi, wide), 0.1, wide)
+    lo = hi - step
     f_lo = np.zeros(n)
     act = all_
-    # widen the lower end until infeasible (a move 50x faster is nearly always out of reach)
-    for _ in range(8):
+    for _ in range(12):
         ok, f = check(act, lo[act])
         f_lo[act] = f
-        hi[act[ok]], f_hi[act[ok]] = lo[act[ok]], f[ok]
-        lo[act[ok]] -= math.log(50.0)
-        act = act[ok]
-        if act.size == 0:
+        if not ok.any():
             break
-    return np.exp(_illinois(check, lo, hi, f_lo, f_hi, width))
+        p = act[ok]  # still feasible: the secant through the two passing points, twice as far
+        with np.errstate(divide="ignore", invalid="ignore"):
+            slope = (f_hi[p] - f[ok]) / (hi[p] - lo[p])
+            nxt = 2.0 * f[ok] / slope
+        nxt = np.where(np.isfinite(nxt) & (slope > 0.0), np.clip(nxt, 0.1, wide), wide)
+        hi[p], f_hi[p] = lo[p], f[ok]
+        lo[p] -= nxt
+        act = p
+    return np.exp(_boundary(check, lo, hi, f_lo, f_hi, width))

@@ -5,7 +5,7 @@ There is no closed form as for the paper's voltage drive (:func:`motorsel.core.s
 shortest move is computed on a log-spaced scan of ``[ratio_min, ratio_max]`` (every point the move can make in
 ``T_s``; the others cannot be faster than ``T_s``), then refined by golden-section steps in ``ln G`` around the
 best point.  It starts from the least-voltage ratio as one more point, so it never returns a slower ratio than
-that one.  Each evaluation is a full Illinois search in ``ln T``: about ``(_SCAN + _STEPS)`` shortest moves per
+that one.  Each evaluation is a full boundary search in ``ln T``: about ``(_SCAN + _STEPS)`` shortest moves per
 candidate.
 
 Pure: numpy and :mod:`motorsel.core` only; SI.
@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from motorsel.core.axis_checks import Setup, checks, shortest
+from motorsel.core.axis_checks import Setup, checks, headroom_at, shortest
 from motorsel.core.numerics import FloatArray
 
 _SCAN = 9  # ratios of the scan
@@ -29,10 +29,11 @@ def _times(s: Setup, idx: np.ndarray, ratio: FloatArray) -> FloatArray:
     """The shortest move of candidates ``idx`` (repeats allowed) at ``ratio``; ``inf`` where the move cannot be
     made in ``T_s`` at that ratio."""
     out = np.full(idx.size, np.inf)
-    ok = checks(s, s.take(idx), ratio, s.move.move_time)["reasons"] == 0
+    c = checks(s, s.take(idx), ratio, s.move.move_time)
+    ok = c["reasons"] == 0
     if np.any(ok):
         f = np.flatnonzero(ok)
-        out[f] = shortest(s, s.take(idx[f]), ratio[f], _WIDTH)
+        out[f] = shortest(s, s.take(idx[f]), ratio[f], _WIDTH, headroom_at(c, f))
     return out
 
 

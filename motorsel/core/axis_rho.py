@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from motorsel.core.axis_checks import Setup, _headroom, _illinois, checks
+from motorsel.core.axis_checks import Setup, _boundary, _headroom, checks
 from motorsel.core.candidates import Built
 from motorsel.core.engine_kernel import RHO_MAX
 from motorsel.core.numerics import FloatArray
@@ -43,12 +43,12 @@ def auto_rho(move: MoveSpec, built: Built, idx: np.ndarray, ratio: FloatArray,
 
     On a loaded axis not every limit is monotone in ``rho``.  Peak current, gearhead torque, the overdrive
     rule (and the supply limit ``k <= 1 + rho`` without a ``voltage_max``) fall as ``rho`` grows: their
-    boundary is a lower bound ``rho_lo`` (:func:`_illinois` in ``ln(1 + rho)`` on their headroom, to 1e-12).
+    boundary is a lower bound ``rho_lo`` (:func:`_boundary` in ``ln(1 + rho)`` on their headroom, to 1e-12).
     Peak speed, the load and holding limits (and the supply voltage with a ``voltage_max``) rise with ``rho``:
     their boundary is an upper bound ``rho_hi``.  The heat (thermal and winding checks) is neither -- the
     holding current's heat does not change, and the move's current can grow when the resistor slows it -- so
     between the bounds ``1 + rho`` is scanned in 2 % steps (at most 400) for the first point where the heat
-    holds, and that boundary refined by :func:`_illinois`.  A window narrower than the scan step can be
+    holds, and that boundary refined by :func:`_boundary`.  A window narrower than the scan step can be
     missed.  Returns ``rho`` per candidate of ``idx`` (0 where none is needed or none works) and a mask of
     those for which none was found."""
     n = idx.size
@@ -85,7 +85,7 @@ def auto_rho(move: MoveSpec, built: Built, idx: np.ndarray, ratio: FloatArray,
     need = np.flatnonzero(ok_top & ~ok_0)
     if need.size:
         chk = passing(fall)
-        s_lo[need] = _illinois(lambda at, x: chk(need[at], x), np.zeros(need.size), top[need],
+        s_lo[need] = _boundary(lambda at, x: chk(need[at], x), np.zeros(need.size), top[need],
                                _headroom(c_0, fall)[need], _headroom(c_top, fall)[need], 1e-12)  # fmt: skip
     # the upper bound (the limits rising with rho): -ln(1 + rho) passes at -s_lo
     c_lo = run(every, s_lo)
@@ -95,7 +95,7 @@ def auto_rho(move: MoveSpec, built: Built, idx: np.ndarray, ratio: FloatArray,
     cap = np.flatnonzero(ok_lo & ~ok_hi)
     if cap.size:
         chk = passing(rise, -1.0)
-        s_hi[cap] = -_illinois(lambda at, x: chk(cap[at], x), -top[cap], -s_lo[cap],
+        s_hi[cap] = -_boundary(lambda at, x: chk(cap[at], x), -top[cap], -s_lo[cap],
                                _headroom(c_top, rise)[cap], _headroom(c_lo, rise)[cap], 1e-12)  # fmt: skip
     alive = ok_top & ok_lo
     done = alive & (c_lo["reasons"] == 0)
@@ -121,7 +121,7 @@ def auto_rho(move: MoveSpec, built: Built, idx: np.ndarray, ratio: FloatArray,
             def chk_h(a: np.ndarray, xx: FloatArray, h: np.ndarray = h, chk=chk) -> tuple[np.ndarray, FloatArray]:
                 return chk(scan[h[a]], xx)
 
-            s_h = _illinois(chk_h, prev[h], x[hit], f_prev[h], f[hit], 1e-12)
+            s_h = _boundary(chk_h, prev[h], x[hit], f_prev[h], f[hit], 1e-12)
             rho[todo[scan[h]]] = np.expm1(s_h)
             found[h] = True
         prev[at], f_prev[at] = x, f

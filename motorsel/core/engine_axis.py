@@ -21,7 +21,7 @@ operating point, as in the paper's engine.
   torque -- the torque the gearhead actually transmits --, dissipation over the cycle, winding rise,
   overdrive), plus ``LOAD`` (the load needs more than the motor's stall torque at the voltage limit),
   ``HOLDING`` and ``JAM`` (a self-locking mechanism overrun while braking).
-* ``min_move_time``: the shortest move within every limit, by an Illinois iteration in ``ln T`` on the
+* ``min_move_time``: the shortest move within every limit, by a bracketed search in ``ln T`` on the
   smallest headroom of the limits (the bracket kept by feasibility itself), for the feasible candidates
   (``inf``, "not computed", for the rest).
 * The paper's quantities: ``eta`` is the reflected (lossless) load inertia's share, ``psi_m = k^2 P_m* /
@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from motorsel.core import axis_profile, cycle, optimum, theory
-from motorsel.core.axis_checks import Setup, checks, directions, shortest
+from motorsel.core.axis_checks import Setup, checks, directions, headroom_at, shortest
 from motorsel.core.axis_fastest import fastest_ratio
 from motorsel.core.axis_free import free_ratio
 from motorsel.core.axis_rho import auto_rho
@@ -174,7 +174,8 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
     min_time = np.full(n, np.inf)
     fe = np.flatnonzero(feasible)
     if fe.size and not light:
-        min_time[fe] = shortest(s, s.take(fe), ratio[fe])
+        # the checks at T_s just made (fe within ok): the passing end of the search's bracket
+        min_time[fe] = shortest(s, s.take(fe), ratio[fe], at_ts=headroom_at(c, np.searchsorted(ok, fe)))
         if move.cycle:  # every move of the cycle scaled alike: the shortest cycle's time in motion
             min_time[fe] *= sum(m.move_time for m in move.cycle) / move.move_time
 

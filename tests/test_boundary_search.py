@@ -1,0 +1,128 @@
+"""The boundary search of the real-axis engine (``axis_checks._boundary``, under ``min_move_time`` and the auto
+series resistor): it returns a passing point within ``width`` of the boundary, and it gets there in few checks
+where regula falsi is slow, on a convex headroom whose secants all land on the failing side.
+
+Each case knows its boundary in closed form (a root of an exponential), so the expected value is not the
+search's own; the number of checks is the search's cost (every check is a full solve of the candidates left)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from motorsel.core.axis_checks import _boundary
+
+
+def _search(f, lo: float, hi: float, width: float, n: int = 1) -> tuple[np.ndarray, list[int]]:
+    calls: list[int] = []
+
+    def check(at: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        calls.append(at.size)
+        v = f(x)
+        return v >= 0.0, v
+
+    lo_a, hi_a = np.full(n, float(lo)), np.full(n, float(hi))
+    return _boundary(check, lo_a, hi_a, f(lo_a), f(hi_a), width), calls
+
+
+@pytest.mark.parametrize("slope", [0.3, 1.0, 2.0, 6.0])
+def test_a_headroom_like_the_engines_in_few_checks(slope: float) -> None:
+    """The engine's headroom is ``ln(limit / value)`` of a value that grows as a power of the move time (plus a
+    load's share): nearly linear in ``ln T``.  Here ``slope (x - r) + 0.3 tanh(x - r)`` from a bracket 4.3 wide:
+    the passing end within 1e-10 of ``r`` in at most 8 checks (bisection would take 36)."""
+    root = 0.3
+
+    def f(x):
+        return slope * (x - root) + 0.3 * np.tanh(x - root)
+
+    x, calls = _search(f, -3.0, 1.3, 1e-10)
+    assert f(x)[0] >= 0.0
+    assert 0.0 <= x[0] - root <= 1e-10
+    assert len(calls) <= 8, calls
+
+
+@pytest.mark.parametrize("curvature", [0.5, 3.0, 12.0, 40.0])
+@pytest.mark.parametrize("side", ["convex", "concave"])
+def test_any_headroom_within_the_width_and_bisections_steps(curvature: float, side: str) -> None:
+    """``f = exp(c (x - r)) - 1`` (convex: every secant lands below the root, on the failing side, and the flat
+    failing side gives the Anderson-Bjorck rule nothing to scale by) and its mirror ``1 - exp(-c (x - r))``,
+    from a bracket 4 wide: the passing end within 1e-10 of ``r``, in no more checks than bisection's 36 plus the
+    projection's slack of 8 and the step above a failing end at the boundary (the Illinois rule alone, before,
+    ended its 60 steps 1.0 from the root at c = 12)."""
+    root = 0.3
+    if side == "convex":
+
+        def f(x):
+            return np.expm1(curvature * (x - root))
+    else:
+
+        def f(x):
+            return -np.expm1(-curvature * (x - root))
+
+    x, calls = _search(f, root - 3.0, root + 1.0, 1e-10)
+    assert f(x)[0] >= 0.0  # the passing end
+    assert 0.0 <= x[0] - root <= 1e-10
+    assert len(calls) <= 36 + 8 + 1, calls
+
+
+def test_candidates_leave_the_search_as_they_converge() -> None:
+    """Many candidates at once, each its own root, slope and curvature of an engine-like headroom: each within the
+    width, in at most 10 checks, and the checks run on fewer candidates as they converge (the work is where the
+    search is not done)."""
+    rng = np.random.default_rng(7)
+    n = 200
+    roots = rng.uniform(-1.0, 1.0, n)
+    slope = rng.uniform(0.2, 8.0, n)
+    bend = rng.uniform(-0.5, 0.5, n)
+    state = {"at": np.arange(n)}
+
+    def f_all(x: np.ndarray) -> np.ndarray:
+        at = state["at"]
+        return slope[at] * (x - roots[at]) + bend[at] * np.tanh(x - roots[at]) * slope[at]
+
+    calls: list[int] = []
+
+    def check(at: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        calls.append(at.size)
+        state["at"] = at
+        v = f_all(x)
+        return v >= 0.0, v
+
+    lo, hi = np.full(n, -3.0), np.full(n, 3.0)
+    state["at"] = np.arange(n)
+    x = _boundary(check, lo, hi, f_all(lo), f_all(hi), 1e-10)
+    assert np.all((x - roots >= -1e-15) & (x - roots <= 1e-10))
+    assert len(calls) <= 10, calls
+    assert calls == sorted(calls, reverse=True) and calls[-1] < n
+
+
+def test_a_boundary_where_the_headroom_jumps() -> None:
+    """A boundary that the headroom does not see (it passes with a positive headroom on one side and fails with
+    a positive one on the other: a limit that switches on): bisection to the width, the passing end kept."""
+    edge = math.sqrt(2.0) - 1.0
+
+    def check(at: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return x >= edge, np.full(x.shape, 0.5)
+
+    x = _boundary(check, np.array([0.0]), np.array([1.0]), np.array([0.5]), np.array([0.5]), 1e-10)
+    assert 0.0 <= x[0] - edge <= 1e-10
+
+
+@pytest.mark.parametrize(("kink", "steep", "flat"), [(0.01, 3.0, 0.5), (0.01, 1.0, 0.1), (0.05, 8.0, 1.0)])
+def test_a_kinked_headroom_in_few_checks(kink: float, steep: float, flat: float) -> None:
+    """The tightest of two limits: ``min(steep (x - r), flat (x - r) + kink)``, the kink just above the boundary
+    (another limit takes over there).  The secant converges on the failing side to the root's rounding while
+    the passing end stays on the other branch; the next point is then just above the failing end, not the
+    bisection of the whole bracket: within 1e-10 in at most 10 checks (the Illinois rule alone took 13 at the
+    first case)."""
+    root = 0.3
+
+    def f(x):
+        return np.minimum(steep * (x - root), flat * (x - root) + kink)
+
+    x, calls = _search(f, root - 2.0, root + 1.5, 1e-10)
+    assert f(x)[0] >= 0.0
+    assert 0.0 <= x[0] - root <= 1e-10
+    assert len(calls) <= 10, calls
