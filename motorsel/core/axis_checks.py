@@ -376,11 +376,11 @@ def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10, at_ts:
     ``ln T`` on the headroom of the tightest limit, to a ``width`` in ``ln T`` (the passing end).
 
     ``at_ts``: :func:`checks` of these candidates at ``T_s`` if already made (its headroom is the bracket's
-    passing end).  The failing end: each limit's value grows at least as fast as ``T^(-1/2)`` as the move
-    shortens (the speed as ``1/T``, the voltage, current and heat faster; a load's share slows the growth), so
-    the headroom ``h`` at ``T_s`` puts the boundary above ``ln T_s - 2 h``, tried first; where that still passes,
-    the secant through the two passing points extrapolated twice as far (at least 0.1 and at most ``ln 50`` in
-    ``ln T``)."""
+    passing end).  The failing end is first tried at ``ln T_s - 2 h``, ``h`` the headroom at ``T_s``: the boundary
+    if the tightest limit's value grew as ``T^(-1/2)`` (the speed grows as ``1/T``, the voltage, current and
+    heat of an inertia faster; a constant load's share grows slower, and there the first try can still pass);
+    where it passes, the secant through the two passing points, extrapolated twice as far (at least 0.1, at
+    most ``ln 50`` in ``ln T``), until one fails."""
     ts = s.move.move_time
     n = ratio.shape[0]
     idx = sub.idx
