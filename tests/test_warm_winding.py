@@ -148,3 +148,29 @@ def test_merged_passes_are_the_full_last_pass(example: str, objective: str | Non
     assert a.keys() == b.keys()
     for key in a:
         assert a[key].dtype == b[key].dtype and np.array_equal(a[key], b[key], equal_nan=True), key
+
+
+@pytest.mark.parametrize("example", ["vertical_lift"])
+def test_time_objective_on_a_real_axis_converges_to_its_own_heat(example: str,
+                                                                 bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """Under the ``"time"`` objective a real axis's free gear takes the fastest ratio, which its search places
+    to ~3e-3 in ln G: searched again at every warm pass, the heat followed the search's steps, the iteration
+    ran to its cap, and 4 feasible free gears of this example were reported at a winding temperature up to 30 K
+    from their own heat's.  Every feasible candidate's temperature is now its cycle's heat through
+    ``R_th,wh + R_th,ha`` (the copper law written out here) to 0.02 K."""
+    from motorsel import selection
+    from motorsel.move import parse_move_text
+
+    path = REPO / "data" / "examples" / f"{example}.toml"
+    move = selection.evaluated_spec(parse_move_text(path.read_text(encoding="utf-8"), source=str(path)))
+    move = dataclasses.replace(move, objective="time")
+    res = evaluate(move, bundled_catalog)
+    m, mi = bundled_catalog.motors, res.motor_index
+    r25 = m.terminal_resistance[mi]
+    t_solved = T25 + (res.ratings.winding_resistance / r25 - 1.0) / ALPHA
+    rth = m.thermal_resistance_winding_housing[mi] + m.thermal_resistance_housing_ambient[mi]
+    t_heat = move.ambient + res.motor_dissipation_avg * rth
+    fe = res.feasible & np.isfinite(rth) & (t_solved < m.max_winding_temperature[mi] - 1e-9)
+    free = fe & (res.coupling == COUPLINGS.index("gear"))
+    assert fe.sum() >= 50 and free.sum() >= 5
+    np.testing.assert_allclose(t_heat[fe], t_solved[fe], rtol=0, atol=0.02)

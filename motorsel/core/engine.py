@@ -203,6 +203,13 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays, *, series_ratio: FloatArray
     return res
 
 
+TIME_RATIO_SETTLED = 0.1
+"""[K] A real axis under the ``"time"`` objective: its free gear's fastest ratio is searched again at each warm pass
+until the winding moves less than this from one pass to the next (or for ``TIME_RATIO_PASSES`` passes after the
+first), then kept while the temperature converges at it."""
+TIME_RATIO_PASSES = 5
+
+
 def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, subset: np.ndarray | None = None,
            light: bool = False, time_ratio: FloatArray | None = None,
            free_ratios: FloatArray | None = None, ratio_start: FloatArray | None = None,
@@ -276,8 +283,14 @@ def _warm(move: MoveSpec, catalog: CatalogArrays,
         f_old[act], g_old[act] = fa, ga
         f[act] = nxt
         ex: dict[str, np.ndarray] | None = None if extras is None else {}
+        # (the fastest ratio's search places it to ~3e-3 in ln G: searched at every pass, the heat followed its
+        # steps, the iteration ran to its cap and reported a winding up to 30 K from its own heat's)
+        frozen = None
+        if axis and move.objective == "time":
+            keep = (np.abs(ga - fa) <= thermal.ALPHA_CU * TIME_RATIO_SETTLED) | (step >= TIME_RATIO_PASSES)
+            frozen = np.where(keep, last[act], np.nan)
         sub = _solve(move, catalog, f, act, light=True, ratio_start=last[act] if axis else None, extras=ex,
-                     series_ratio=series_ratio)
+                     series_ratio=series_ratio, free_ratios=frozen)
         last[act] = sub.gear_ratio
         g[act] = ratings.winding_factor(_ratings(move, catalog, sub, f[act]), r25[act], t_max[act])
         if merge:

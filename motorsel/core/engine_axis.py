@@ -109,11 +109,12 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
     """:func:`motorsel.core.engine.evaluate` for a move with an ``axis`` (see the module docstring); the winding
     at ``resistance_factor`` times ``R_25``, the candidates ``subset`` alone (:func:`motorsel.core.candidates.
     build`); ``light``: without ``min_move_time`` (``inf``), for the warm winding's iteration; ``free_ratios``
-    (one per candidate built): the free gears' ratios already found at these resistance factors (the
-    warm winding's last light pass), taken instead of searching again (the search is elementwise: the same
-    bits); ``ratio_start`` (likewise): the ratios found at a nearby resistance (the warm winding's previous
-    pass), each free gear's search started from its own (:func:`motorsel.core.axis_free.free_ratio`; not for
-    the ``time`` objective, whose ratio is not the search's)."""
+    (one per candidate built; nan: searched): the free gears' ratios already found at these resistance factors
+    (the warm winding's last light pass), or kept from an earlier pass, taken instead of searching again (the
+    search is elementwise: the same bits); ``ratio_start`` (likewise): the ratios found at a nearby resistance
+    (the warm winding's previous pass), each free gear's search started from its own
+    (:func:`motorsel.core.axis_free.free_ratio`; not for the ``time`` objective, whose ratio is not the
+    search's)."""
     ax = move.axis
     assert ax is not None
     built = build(move, catalog, resistance_factor, subset)
@@ -130,13 +131,17 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
     ok = np.flatnonzero(valid)
     ratio = p.ratio.copy()
     free = np.flatnonzero(p.free & valid)
-    if free.size and free_ratios is not None:
-        ratio[free] = np.asarray(free_ratios, dtype=np.float64)[free]
-    elif free.size and s.profile is not None:  # a prescribed profile: the least RMS torque (the first direction)
+    if free.size and free_ratios is not None:  # the ratios given (nan: searched)
+        given = np.asarray(free_ratios, dtype=np.float64)[free]
+        ratio[free] = given
+        free = free[np.isnan(given)]
+    if not free.size:
+        pass
+    elif s.profile is not None:  # a prescribed profile: the least RMS torque (the first direction)
         sub = s.take(free)
         ratio[free] = axis_profile.free_ratio(s.profile, sub.motor, sub.chain(np.ones(free.size), directions(move)[0]),
                                               move.distance, move.move_time, move.ratio_min, move.ratio_max)
-    elif free.size:
+    else:
         start = None if ratio_start is None or move.objective == "time" else np.asarray(ratio_start)[free]
         ratio[free] = free_ratio(s, free, move.objective, start)
         if move.objective == "time":  # the ratio of the shortest move within every limit
