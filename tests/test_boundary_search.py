@@ -50,7 +50,9 @@ def test_any_headroom_within_the_width_and_bisections_steps(curvature: float, si
     failing side gives the Anderson-Bjorck rule nothing to scale by) and its mirror ``1 - exp(-c (x - r))``,
     from a bracket 4 wide: the passing end within 1e-10 of ``r``, in no more checks than bisection's 36 plus the
     projection's slack of 8 and the step above a failing end at the boundary (the Illinois rule alone, before,
-    ended its 60 steps 1.0 from the root at c = 12)."""
+    ended its 60 steps 7.6e-4 from the root on the concave one at c = 12; the price of the bound: on the convex
+    one at c = 3 the early one-sided steps spend the projection's slack and the rest is bisection, 45 checks
+    where the Illinois rule took 15)."""
     root = 0.3
     if side == "convex":
 
