@@ -175,6 +175,11 @@ MERGE_PASSES = True
 """The warm winding's passes merged into one result, then (real axes) the last one on the feasible candidates
 alone, (the paper's engine) the shortest moves of every candidate alone; False: the last pass on every candidate
 (the reference of ``tests/test_warm_winding.py``, bit-identical)."""
+TIME_RATIO_SETTLED = 0.1
+"""[K] A real axis under the ``"time"`` objective: its free gear's fastest ratio is searched again at each warm pass
+until the winding moves less than this from one pass to the next (or for ``TIME_RATIO_PASSES`` passes after the
+first), then kept while the temperature converges at it."""
+TIME_RATIO_PASSES = 5
 
 
 def evaluate(move: MoveSpec, catalog: CatalogArrays, *, series_ratio: FloatArray | None = None) -> EngineResult:
@@ -201,13 +206,6 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays, *, series_ratio: FloatArray
         raise ValueError("evaluate: series_ratio is the paper engine's (a real axis takes series_value alone)")
     res, _ = _warm(move, catalog, series_ratio)
     return res
-
-
-TIME_RATIO_SETTLED = 0.1
-"""[K] A real axis under the ``"time"`` objective: its free gear's fastest ratio is searched again at each warm pass
-until the winding moves less than this from one pass to the next (or for ``TIME_RATIO_PASSES`` passes after the
-first), then kept while the temperature converges at it."""
-TIME_RATIO_PASSES = 5
 
 
 def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, subset: np.ndarray | None = None,

@@ -131,17 +131,14 @@ def evaluate_axis(move: MoveSpec, catalog: CatalogArrays, resistance_factor: Flo
     ok = np.flatnonzero(valid)
     ratio = p.ratio.copy()
     free = np.flatnonzero(p.free & valid)
-    if free.size and free_ratios is not None:  # the ratios given (nan: searched)
-        given = np.asarray(free_ratios, dtype=np.float64)[free]
-        ratio[free] = given
-        free = free[np.isnan(given)]
-    if not free.size:
-        pass
-    elif s.profile is not None:  # a prescribed profile: the least RMS torque (the first direction)
+    if free_ratios is not None:  # the ratios given; the free gears given nan are searched
+        ratio[free] = np.asarray(free_ratios, dtype=np.float64)[free]
+        free = free[np.isnan(ratio[free])]
+    if free.size and s.profile is not None:  # a prescribed profile: the least RMS torque (the first direction)
         sub = s.take(free)
         ratio[free] = axis_profile.free_ratio(s.profile, sub.motor, sub.chain(np.ones(free.size), directions(move)[0]),
                                               move.distance, move.move_time, move.ratio_min, move.ratio_max)
-    else:
+    elif free.size:
         start = None if ratio_start is None or move.objective == "time" else np.asarray(ratio_start)[free]
         ratio[free] = free_ratio(s, free, move.objective, start)
         if move.objective == "time":  # the ratio of the shortest move within every limit
