@@ -258,7 +258,9 @@ def sub_catalog(cat: CatalogArrays, motors: np.ndarray, pairs: np.ndarray) -> Ca
 
 def candidate_keys(res: Any, cat: CatalogArrays) -> list[tuple[int, int, int]]:
     """Each candidate of ``res = evaluate(move, cat)`` as (motor id, coupling, gearhead id or -1)."""
-    gid = np.where(res.pair_index >= 0, cat.pairs.gearhead_id[np.maximum(res.pair_index, 0)], -1)
+    gid = np.full(res.pair_index.shape, -1, dtype=np.int64)
+    paired = res.pair_index >= 0  # (a catalogue of motors alone has no pairs to index)
+    gid[paired] = cat.pairs.gearhead_id[res.pair_index[paired]]
     return list(zip(cat.motors.id[res.motor_index].tolist(), res.coupling.tolist(), gid.tolist(), strict=True))
 
 
