@@ -241,7 +241,8 @@ def clamp_floor(r: ph.Reflected, x_motor: FloatArray, k_min: FloatArray, w_hint:
 
 
 def solve_block(r: ph.Reflected, x_motor: FloatArray, move_time: FloatArray, k_min: FloatArray):
-    """Groups ``(idx, k, ev, flags)`` covering a block: Newton along a fixed regime sequence (:mod:`._fixed`)
+    """Groups ``(idx, k, ev, flags, floor)`` covering a block (``floor``: the servo's :func:`clamp_floor` where
+    already found, else None): Newton along a fixed regime sequence (:mod:`._fixed`)
     -- first each phase's regime at rest, then the sequence the general march finds at that root -- kept
     where the general piecewise model confirms it (its move time at that ``k`` is ``T_s`` to the rounding;
     ``ev`` is that evaluation); the general iteration (:func:`solve_k`) for the rest."""
@@ -266,12 +267,14 @@ def solve_block(r: ph.Reflected, x_motor: FloatArray, move_time: FloatArray, k_m
             g = np.log(ev.time / move_time[todo])
         good = conv[todo] & (np.abs(g) <= _CONFIRM) & (ev.flags == 0)
         if good.all():
-            groups.append((todo, k[todo], ev, np.zeros(todo.size, dtype=np.int64)))
+            groups.append((todo, k[todo], ev, np.zeros(todo.size, dtype=np.int64), None))
         elif good.any():
             gi = np.flatnonzero(good)
-            groups.append((todo[gi], k[todo[gi]], take_eval(ev, gi), np.zeros(gi.size, dtype=np.int64)))
+            groups.append((todo[gi], k[todo[gi]], take_eval(ev, gi), np.zeros(gi.size, dtype=np.int64), None))
         accepted[todo[good]] = True
         retry = ~good & ((ev.flags & JAM) == 0)
+        if npass == 0 and r.clamp is not None and retry.any():
+            retry = _out_of_reach(rt, todo, retry, x_motor, move_time, k_min, accepted, groups)
         if npass == _PASSES - 1 or not retry.any():
             break
         sub = np.flatnonzero(retry)
@@ -283,8 +286,33 @@ def solve_block(r: ph.Reflected, x_motor: FloatArray, move_time: FloatArray, k_m
     if rest.size:
         rr = r.take(rest)
         kr, zr, fl = solve_k(rr, x_motor[rest], move_time[rest], k_min[rest])
-        groups.append((rest, kr, evaluate(rr, kr, x_motor[rest], zr), fl))
+        groups.append((rest, kr, evaluate(rr, kr, x_motor[rest], zr), fl, None))
     return groups
+
+
+def _out_of_reach(rt: ph.Reflected, todo: np.ndarray, retry: np.ndarray, x_motor, move_time, k_min,
+                  accepted: np.ndarray, groups: list) -> np.ndarray:  # fmt: skip
+    """:func:`solve_block`'s servo candidates ``todo[retry]`` (``rt`` theirs) that the current limit cannot move in
+    ``T_s`` even at the limit throughout: no root, so the fixed sequences' Newton diverges and the general
+    iteration ends at once where the move is all at the limit (:func:`solve_k`'s start).  Found by their floor
+    (:func:`clamp_floor`), each is solved at the voltage scale that runs all of it at the limit, flagged
+    :data:`CLAMP`, its floor kept (``groups`` gains them, ``accepted`` marks them); the others are returned to retry.
+    Half the servo candidates of the bundled axis examples: they no longer pass through two more sequences and the
+    general iteration."""
+    sub = np.flatnonzero(retry)
+    b = todo[sub]
+    rs = rt.take(sub)
+    fl_t, fl_k = clamp_floor(rs, x_motor[b], k_min[b], 2.0 * x_motor[b] / move_time[b], with_k=True)
+    out = (fl_t > move_time[b]) & np.isfinite(fl_k)
+    if out.any():
+        o = np.flatnonzero(out)
+        z0 = initial_k(rs.take(o), x_motor[b[o]], move_time[b[o]])[1]
+        ev = evaluate(rs.take(o), fl_k[o], x_motor[b[o]], z0)
+        groups.append((b[o], fl_k[o], ev, ev.flags | CLAMP, fl_t[o]))
+        accepted[b[o]] = True
+        retry = retry.copy()
+        retry[sub[o]] = False
+    return retry
 
 
 def _fixed_groups(r: ph.Reflected, seq1, seq2, where, x_motor, move_time, k_min, k, z, conv) -> None:
@@ -308,7 +336,7 @@ def _fixed_groups(r: ph.Reflected, seq1, seq2, where, x_motor, move_time, k_min,
 def general_block(r: ph.Reflected, x_motor: FloatArray, move_time: FloatArray, k_min: FloatArray):
     """The block by the general iteration alone (the benchmarks' baseline, ``USE_FIXED = False``)."""
     k, z, fl = solve_k(r, x_motor, move_time, k_min)
-    return [(np.arange(k.shape[0]), k, evaluate(r, k, x_motor, z), fl)]
+    return [(np.arange(k.shape[0]), k, evaluate(r, k, x_motor, z), fl, None)]
 
 
 def take_eval(ev: Eval, idx: np.ndarray) -> Eval:

@@ -302,13 +302,15 @@ def _solve(motor: LinearMotor, chain: Chain, distance: ArrayLike, move_time: Arr
             )
             if not groups and ib.size == 0:  # nothing to solve (every candidate refused): the empty tables
                 z0 = np.zeros(0)
-                groups = [(ib, z0, _root.evaluate(rs, z0, z0, z0), np.zeros(0, dtype=np.int64))]
-            for gi, k_g, ev, fl in groups:
+                groups = [(ib, z0, _root.evaluate(rs, z0, z0, z0), np.zeros(0, dtype=np.int64), None)]
+            for gi, k_g, ev, fl, known in groups:
                 jb = ib[gi]
                 part = _finish(rs.take(gi), v_all[jb], r_all[jb], k_g, ev, None if rs.clamp is None else i_max[jb],
                                stage_squares, tables)  # fmt: skip
                 reasons[jb] |= fl | part.pop("flags")
-                if rs.clamp is not None and with_floor:  # where the limit binds (elsewhere it lies below T_s)
+                if rs.clamp is not None and with_floor and known is not None:  # (found out of reach)
+                    floor[jb] = known
+                elif rs.clamp is not None and with_floor:  # where the limit binds (elsewhere it lies below T_s)
                     near = np.flatnonzero((part["clamped_time"] > 0.0) | ((reasons[jb] & CLAMP) != 0))
                     if near.size:
                         floor[jb[near]] = _root.clamp_floor(rs.take(gi[near]), x_motor[jb[near]], k_min_s[gi[near]],
