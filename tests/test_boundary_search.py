@@ -128,3 +128,37 @@ def test_a_kinked_headroom_in_few_checks(kink: float, steep: float, flat: float)
     assert f(x)[0] >= 0.0
     assert 0.0 <= x[0] - root <= 1e-10
     assert len(calls) <= 10, calls
+
+
+@pytest.mark.parametrize("plateau", [0.005, 0.05])
+def test_a_limit_that_does_not_move_with_the_time_is_not_searched_on(plateau: float) -> None:
+    """Two limits, one per row: a headroom that does not change with the move time (a servo drive's gearhead
+    peak torque is its current limit's) and a steep one that fails below the root.  The tightest at the passing
+    end is the plateau; the search runs on each limit's own secant, the failing one's: within 1e-10 in at most
+    10 checks (5 here).  Searched on the tightest headroom alone (one row, as before) the secant crawls from
+    the passing end: 45 and 21 checks (the bundled ball-screw example with a servo drive took 45)."""
+    root = -1.497
+
+    def rows(x):
+        return np.stack([np.full(np.shape(x), plateau), 8.0 * (x - root) + 0.05 * np.sin(3.0 * x)])
+
+    def f(x):
+        return rows(x).min(axis=0)
+
+    calls: list[int] = []
+
+    def check(at: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        calls.append(at.size)
+        v = rows(x)
+        return v.min(axis=0) >= 0.0, v
+
+    r_true = root  # the steep row's root, by its fixed point (a contraction: 0.05 * 3 / 8 < 1)
+    for _ in range(80):
+        r_true = root - 0.05 * math.sin(3.0 * r_true) / 8.0
+    lo, hi = np.array([-4.93]), np.array([-1.016])
+    x = _boundary(check, lo, hi, rows(lo), rows(hi), 1e-10)
+    assert f(x)[0] >= 0.0
+    assert 0.0 <= x[0] - r_true <= 1e-10
+    assert len(calls) <= 10, calls
+    _, tightest = _search(f, -4.93, -1.016, 1e-10)
+    assert len(tightest) >= 20, tightest

@@ -14,9 +14,11 @@ the feasible candidates of the bundled catalogue on two axis examples, the move 
   rise, the gearhead's RMS torque), the engine's headroom on it is zero at that time;
 * 1e-6 faster the candidate is infeasible (the search found the boundary, not merely a feasible time).
 
-The winding is held at 90 degC (``winding_temperature``): the engine searches the shortest move at the
-resistance of the move in ``T_s``, and a fixed winding keeps that resistance when the move is solved again at
-``min_move_time``.
+With a servo drive (``drive_mode = "servo"``: the current limit shapes the move) the integration follows the
+drive law of ``tests/reference/servo_ode.py``; a candidate may then also end on its current limit's floor (no
+voltage makes the move faster).  The winding is held at 90 degC (``winding_temperature``): the engine
+searches the shortest move at the resistance of the move in ``T_s``, and a fixed winding keeps that resistance
+when the move is solved again at ``min_move_time``.
 """
 
 from __future__ import annotations
@@ -29,12 +31,14 @@ import numpy as np
 import pytest
 from engine_helpers import on_sub_catalog
 from reference.axis_ode import Axis, simulate
+from reference.servo_ode import simulate as simulate_servo
 from selection_helpers import bundled_catalog, bundled_db_url  # noqa: F401
 
 from motorsel.core import thermal
 from motorsel.core.engine import evaluate
 from motorsel.core.engine_axis import solved_moves
 from motorsel.core.limits import MOVE_LIMIT_BITS
+from motorsel.core.spec import CURRENT_LIMITED
 from motorsel.move import parse_move_text
 from motorsel.selection import evaluated_spec
 
@@ -44,10 +48,10 @@ RTOL = 1e-6
 SAMPLE = 8
 
 
-def _move(name: str):
+def _move(name: str, drive: str):
     path = EXAMPLES / f"{name}.toml"
     move = evaluated_spec(parse_move_text(path.read_text(encoding="utf-8"), source=str(path)))
-    return dataclasses.replace(move, winding_temperature=WINDING)
+    return dataclasses.replace(move, winding_temperature=WINDING, drive_mode=drive)
 
 
 def _axis(m, c, i: int) -> Axis:
@@ -58,9 +62,11 @@ def _axis(m, c, i: int) -> Axis:
     return Axis(*f, *rows)
 
 
-@pytest.mark.parametrize("name", ["vertical_lift", "ball_screw_axis"])
-def test_the_shortest_move_meets_a_limit_in_the_ode(name: str, bundled_catalog) -> None:  # noqa: F811
-    move = _move(name)
+@pytest.mark.parametrize(("name", "drive"), [("vertical_lift", "voltage"), ("ball_screw_axis", "voltage"),
+                                           ("ball_screw_axis", "servo"), ("vertical_lift", "servo")])
+def test_the_shortest_move_meets_a_limit_in_the_ode(name: str, drive: str, bundled_catalog) -> None:  # noqa: F811
+    move = _move(name, drive)
+    servo = drive == "servo"
     res = evaluate(move, bundled_catalog)
     feasible = res.order
     assert feasible.size >= SAMPLE
@@ -83,11 +89,16 @@ def test_the_shortest_move_meets_a_limit_in_the_ode(name: str, bundled_catalog) 
         copper = 0.0
         for sm in moves.values():
             k, t1 = float(sm.result.k[i]), float(sm.result.switch_time[i])
-            sim = simulate(_axis(sm.motor, sm.chain, i), k, t1, 3.0 * t_min)
+            ax = _axis(sm.motor, sm.chain, i)
+            if servo:  # the drive law: the current clamped at the limit, the voltage at +-k V_n elsewhere
+                sim = simulate_servo(ax, k, move.current_max, t1, 3.0 * t_min)
+            else:
+                sim = simulate(ax, k, t1, 3.0 * t_min)
             assert sim.stop_time == pytest.approx(t_min, rel=RTOL)
             assert sim.distance == pytest.approx(move.distance, rel=RTOL)
             ratios["voltage"] = max(ratios["voltage"], k * float(sm.motor.nominal_voltage[i]) / r.voltage_limit[js])
-            ratios["current"] = max(ratios["current"], sim.peak_current / r.current_limit[js])
+            if not servo:  # (a servo drive runs at its current limit: not a check)
+                ratios["current"] = max(ratios["current"], sim.peak_current / r.current_limit[js])
             ratios["speed"] = max(ratios["speed"], sim.peak_speed / r.speed_limit[js])
             if np.isfinite(r.torque_limit[js]):
                 ratios["gear torque"] = max(ratios["gear torque"], sim.peak_stage_torque[0] / r.torque_limit[js])
@@ -105,8 +116,10 @@ def test_the_shortest_move_meets_a_limit_in_the_ode(name: str, bundled_catalog) 
         assert worst <= 1.0 + RTOL, (j, ratios)
         if worst == pytest.approx(1.0, rel=RTOL):
             met_in_ode += 1
-        else:  # a limit the integration does not measure binds: the winding's rise or the gearhead's RMS torque
+        else:  # a limit the integration does not measure binds: the winding's rise or the gearhead's RMS torque,
+            # or a servo drive's current limit cannot go faster at any voltage (its move at the limit throughout)
             rise = 1.0 - r.winding_temperature_rise[js] / r.winding_rise_limit[js]
             rms = 1.0 - r.gearhead_rms_torque[js] / r.gearhead_continuous_limit[js]
-            assert min(rise, rms) == pytest.approx(0.0, abs=RTOL), (j, ratios, rise, rms)
+            at_floor = servo and bool(faster.reasons[js] & CURRENT_LIMITED)
+            assert at_floor or min(rise, rms) == pytest.approx(0.0, abs=RTOL), (j, ratios, rise, rms)
     assert met_in_ode >= SAMPLE // 2  # most shortest moves end on a limit the integration measures

@@ -301,6 +301,12 @@ def _binding(s: Setup, idx: np.ndarray, res: dict, voltage_limit: FloatArray, cu
     return np.argmin(np.stack(heads), axis=0).astype(np.int64)
 
 
+def _headrooms(c: dict, bits: int) -> FloatArray:
+    """:func:`_headroom` of each of the limits ``bits`` apart, ``(L, n)`` (in the order of ``c["headroom"]``)."""
+    return np.stack([_headroom({"reasons": c["reasons"], "headroom": {b: h}}, b)
+                     for b, h in c["headroom"].items() if b & bits])  # fmt: skip
+
+
 def _headroom(c: dict, bits: int) -> FloatArray:
     """``-ln(value / limit)`` of the tightest of the limits ``bits`` (:func:`checks`), shifted so that 0 is the
     feasibility boundary itself (a limit holds to LIMIT_RTOL): > 0 inside, continuous, and for the power laws
@@ -314,17 +320,25 @@ def _headroom(c: dict, bits: int) -> FloatArray:
 
 def _boundary(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: FloatArray, width: float) -> FloatArray:
     """The boundary between ``lo`` (fails) and ``hi`` (passes) of ``check(at, x) -> (passes, headroom)``, to a
-    bracket ``width`` wide.  Regula falsi on the headroom with the Anderson-Bjorck rule (when the same end is
-    replaced twice in a row, the retained end's headroom is scaled by ``1 - f / f_b``, or by 1/2 where that is
-    not positive), each point projected into a window around the midpoint that shrinks as bisection's bracket
-    would (the ITP method's projection, Oliveira and Takahashi, ACM TOMS 47(1), 2020): as fast as the secant
-    on a smooth headroom, never more than ``_SLACK`` steps more than bisection whatever its shape.  The bracket
-    is kept by ``passes`` itself (where the headroom does not change sign across it, the midpoint).  Returns the
-    passing end once the bracket is ``width`` wide or the headroom there is zero to its rounding; a failing end whose
-    headroom is zero to its rounding is the boundary too: the next point is then ``width / 2`` above it.  Those
-    two tests read the headroom each end was checked with, never the scaled one."""
-    lo, hi, f_lo, f_hi = lo.copy(), hi.copy(), f_lo.copy(), f_hi.copy()
-    g_lo, g_hi = f_lo.copy(), f_hi.copy()  # the headroom as checked (f_lo, f_hi: as scaled)
+    bracket ``width`` wide.  The headroom is one per candidate (shape ``(n,)``) or one per limit and candidate
+    (``(L, n)``: the tightest is the smallest).  Regula falsi with the Anderson-Bjorck rule (when the same end
+    is replaced twice in a row, the retained end's headroom is scaled by ``1 - f / f_b``, or by 1/2 where that
+    is not positive), on each limit that fails at the failing end, the next point the largest of their secants'
+    roots (the first limit to fail going down); each point projected into a window around the midpoint that
+    shrinks as bisection's bracket would (the ITP method's projection, Oliveira and Takahashi, ACM TOMS 47(1),
+    2020): as fast as the secant on a smooth headroom, never more than ``_SLACK`` steps more than bisection
+    whatever its shape.  Per limit, because the tightest limit at the passing end is often not the one that
+    fails: a servo drive's gearhead peak torque is its current limit's, the same at every move time, and the
+    secant on the smallest headroom then crawled from the passing end (45 checks where the failing limit's took
+    10).  The bracket is kept by ``passes`` itself (where no limit's headroom changes sign across it, the
+    midpoint).  Returns the passing end once the bracket is ``width`` wide or the tightest headroom there is
+    zero to its rounding; a failing end whose tightest headroom is zero to its rounding is the boundary too: the
+    next point is then ``width / 2`` above it.  Those two tests read the headroom each end was checked with,
+    never the scaled one."""
+    lo, hi = lo.copy(), hi.copy()
+    f_lo = np.array(f_lo, dtype=np.float64, ndmin=2)  # (L, n), as scaled
+    f_hi = np.array(f_hi, dtype=np.float64, ndmin=2)
+    g_lo, g_hi = f_lo.min(axis=0), f_hi.min(axis=0)  # the tightest headroom as checked
     eps = 0.5 * width
     with np.errstate(divide="ignore", invalid="ignore"):
         n_max = np.ceil(np.log2(np.maximum((hi - lo) / width, 1.0))) + _SLACK  # bisection's steps and a slack
@@ -336,25 +350,32 @@ def _boundary(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: Flo
         act = act[((hi[act] - lo[act]) > width) & ~(np.abs(g_hi[act]) <= 1e-13)]
         if act.size == 0:
             break
-        lw, h, fl, fh = lo[act], hi[act], f_lo[act], f_hi[act]
+        lw, h, fl_all, fh_all = lo[act], hi[act], f_lo[:, act], f_hi[:, act]
         half = 0.5 * (lw + h)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            sec = (lw * fh - h * fl) / (fh - fl)
+            sec_all = (lw * fh_all - h * fl_all) / (fh_all - fl_all)
             r = np.maximum(eps * np.exp2(n_max[act] - j) - 0.5 * (h - lw), 0.0)
-        usable = (fl < 0.0) & (fh > 0.0) & np.isfinite(sec) & (sec > lw) & (sec < h)
+        usable_all = (fl_all < 0.0) & (fh_all > 0.0) & np.isfinite(sec_all) & (sec_all > lw) & (sec_all < h)
+        pick = np.argmax(np.where(usable_all, sec_all, -np.inf), axis=0)  # the limit whose secant is largest
+        cols = np.arange(act.size)
+        fl, fh, sec = fl_all[pick, cols], fh_all[pick, cols], sec_all[pick, cols]
+        usable = usable_all[pick, cols]
         mid = np.where(usable, np.clip(sec, half - r, half + r), half)
         mid = np.where(np.abs(g_lo[act]) <= 1e-13, np.minimum(lw + eps, mid), mid)
-        ok, f = check(act, mid)
+        ok, f_all = check(act, mid)
+        f_all = np.array(f_all, dtype=np.float64, ndmin=2)
+        f = f_all[pick, cols]
         sd = side[act]
         with np.errstate(divide="ignore", invalid="ignore"):
             m_lo = 1.0 - f / fh  # (hi replaced by mid again, lo retained; fh is the last step's, as checked)
             m_hi = 1.0 - f / fl
         m_lo = np.where(np.isfinite(m_lo) & (m_lo > 0.0), m_lo, 0.5)
         m_hi = np.where(np.isfinite(m_hi) & (m_hi > 0.0), m_hi, 0.5)
-        f_lo[act] = np.where(ok, np.where(sd == 1, m_lo * fl, fl), f)
-        f_hi[act] = np.where(ok, f, np.where(sd == -1, m_hi * fh, fh))
-        g_lo[act] = np.where(ok, g_lo[act], f)
-        g_hi[act] = np.where(ok, f, g_hi[act])
+        f_lo[:, act] = np.where(ok, np.where(sd == 1, m_lo * fl_all, fl_all), f_all)
+        f_hi[:, act] = np.where(ok, f_all, np.where(sd == -1, m_hi * fh_all, fh_all))
+        g = f_all.min(axis=0)
+        g_lo[act] = np.where(ok, g_lo[act], g)
+        g_hi[act] = np.where(ok, g, g_hi[act])
         hi[act] = np.where(ok, mid, h)
         lo[act] = np.where(ok, lw, mid)
         side[act] = np.where(ok, 1, -1)
@@ -387,27 +408,47 @@ def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10, at_ts:
 
     def check(at: np.ndarray, t: FloatArray) -> tuple[np.ndarray, FloatArray]:
         c = checks(s, s.take(idx[at]), ratio[at], np.exp(t))
-        return c["reasons"] == 0, _headroom(c, _ALL_LIMITS)
+        return c["reasons"] == 0, _headrooms(c, _ALL_LIMITS)  # (each limit's: _boundary's secants)
 
     hi = np.full(n, math.log(ts))
     all_ = np.arange(n)
-    f_hi = _headroom(at_ts, _ALL_LIMITS) if at_ts is not None else check(all_, hi)[1]
+    if at_ts is None:
+        at_ts = headroom_at(checks(s, sub, ratio, ts), all_)
+    f_hi = _headrooms(at_ts, _ALL_LIMITS)
     wide = math.log(50.0)
-    step = np.clip(2.0 * np.where(np.isfinite(f_hi), f_hi, wide), 0.1, wide)
+    tight = f_hi.min(axis=0)
+    step = np.clip(2.0 * np.where(np.isfinite(tight), tight, wide), 0.1, wide)
     lo = hi - step
-    f_lo = np.zeros(n)
+    keys = [b for b in at_ts["headroom"] if b & _ALL_LIMITS]
+    cl = keys.index(CURRENT_LIMITED) if CURRENT_LIMITED in keys else None  # a servo drive: its floor's row
+    f_lo = np.zeros(f_hi.shape)
+    tried = np.zeros(n, dtype=bool)  # tried again just above the servo's floor
+    b_lo, b_f = np.zeros(n), np.zeros(f_hi.shape)  # where it was below it
     act = all_
     for _ in range(12):
         ok, f = check(act, lo[act])
-        f_lo[act] = f
-        if not ok.any():
-            break
-        p = act[ok]  # still feasible: the secant through the two passing points, twice as far
+        f_lo[:, act] = f
+        back = ok & tried[act]  # passes just above its floor: the bracket is from below the floor to here
+        q = act[back]
+        hi[q], f_hi[:, q], lo[q], f_lo[:, q] = lo[q], f[:, back], b_lo[q], b_f[:, q]
+        up = np.zeros(act.size, dtype=bool)
+        if cl is not None:  # below a servo drive's floor (no move at the current limit) no other limit has a value
+            # to search on: the failing end again just above the floor (T_floor from its headroom 1 - T_floor / T)
+            with np.errstate(invalid="ignore"):
+                ln_fl = lo[act] + math.log1p(LIMIT_RTOL) - f[cl]
+                up = ~ok & ~tried[act] & (f[cl] < 0.0) & np.isfinite(ln_fl) & (ln_fl + width < hi[act])
+            q = act[up]
+            b_lo[q], b_f[:, q], lo[q], tried[q] = lo[q], f[:, up], ln_fl[up] + width, True
+        ext = ok & ~back
+        p = act[ext]  # still feasible: each limit's secant through the two passing points, the nearest zero
         with np.errstate(divide="ignore", invalid="ignore"):
-            slope = (f_hi[p] - f[ok]) / (hi[p] - lo[p])
-            nxt = 2.0 * f[ok] / slope
-        nxt = np.where(np.isfinite(nxt) & (slope > 0.0), np.clip(nxt, 0.1, wide), wide)
-        hi[p], f_hi[p] = lo[p], f[ok]
+            slope = (f_hi[:, p] - f[:, ext]) / (hi[p] - lo[p])
+            reach = np.where(slope > 0.0, f[:, ext] / slope, np.inf)
+            nxt = 2.0 * reach.min(axis=0)  # twice as far
+        nxt = np.where(np.isfinite(nxt), np.clip(nxt, 0.1, wide), wide)
+        hi[p], f_hi[:, p] = lo[p], f[:, ext]
         lo[p] -= nxt
-        act = p
+        act = np.sort(np.concatenate([p, act[up]]))
+        if act.size == 0:
+            break
     return np.exp(_boundary(check, lo, hi, f_lo, f_hi, width))
