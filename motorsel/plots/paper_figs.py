@@ -86,6 +86,35 @@ def _new_figure(width: float, height: float) -> Figure:
     return fig
 
 
+def _log_grid(ax, alpha_major: float = 0.4, alpha_minor: float = 0.12) -> None:  # type: ignore[no-untyped-def]
+    """The major grid, and the minor grid of the log axes of ``ax`` as one line collection per axis (at 2..9 times
+    each power of ten within the limits), without minor ticks: matplotlib builds a tick object (two marks, two
+    labels, a grid line) for every minor tick, 431 of them on Fig. 3, most of its drawing time.  Call it after
+    the limits are final."""
+    import matplotlib as mpl
+    from matplotlib.ticker import NullLocator
+
+    ax.grid(True, which="major", alpha=alpha_major)
+    ax.set_xlim(ax.get_xlim())  # frozen: the lines below span the axes, not the data
+    ax.set_ylim(ax.get_ylim())
+    style = {"color": mpl.rcParams["grid.color"], "lw": mpl.rcParams["grid.linewidth"], "alpha": alpha_minor,
+             "zorder": 0.5}  # fmt: skip
+    for name in ("x", "y"):
+        axis = getattr(ax, f"{name}axis")
+        if axis.get_scale() != "log":
+            continue
+        lo, hi = sorted(getattr(ax, f"get_{name}lim")())
+        if not (lo > 0 and math.isfinite(hi)):
+            continue
+        at = [m * 10.0**d for d in range(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1)
+              for m in range(2, 10) if lo < m * 10.0**d < hi]  # fmt: skip
+        axis.set_minor_locator(NullLocator())
+        if name == "x":
+            ax.vlines(at, 0.0, 1.0, transform=ax.get_xaxis_transform(), **style)
+        else:
+            ax.hlines(at, 0.0, 1.0, transform=ax.get_yaxis_transform(), **style)
+
+
 def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
     p = Path(path)
     fmt = output_format(p)
@@ -182,8 +211,7 @@ def plot_fig2(data: Fig2Data, path: str | os.PathLike[str]) -> Path:
     ax.set_xlabel(r"normalised move time $\tau_s = T_s / T_m$")
     ax.set_ylabel(r"normalised stall power $\psi_{io} = 4\psi_m = P_{io} / P_l$")
     ax.set_title("Fig. 2  Normalised stall power vs normalised move time for several inertia ratios")
-    ax.grid(True, which="major", alpha=0.4)
-    ax.grid(True, which="minor", alpha=0.12)
+    _log_grid(ax)
     ax.legend(loc="lower left", fontsize=8, ncols=2, framealpha=0.9)
     return _save(fig, path)
 
@@ -247,11 +275,11 @@ def plot_fig3(data: Fig3Data, path: str | os.PathLike[str]) -> Path:
             hi = max(float(getattr(data.curves[o], qty).max()) for o in OBJECTIVES)
             ax.set_ylim(lo * 0.6, max(min(hi, _PSI_TOP) * 1.3, lo * 2.0))
         ax.set_ylabel(ylabel)
-        ax.grid(True, which="major", alpha=0.4)
-        ax.grid(True, which="minor", alpha=0.12)
     axes[0].legend(loc="lower left", fontsize=8, framealpha=0.9)
     axes[-1].set_xlabel(r"normalised move time $\tau_s = T_s / T_m$")
     axes[-1].set_xlim(float(t[0]), float(t[-1]))
+    for ax in axes:  # (after the limits: the shared x and each panel's y)
+        _log_grid(ax)
     fig.suptitle(
         "Fig. 3  Optimised inertia ratios and normalised powers vs normalised move time\n"
         r"(powers normalised to $P_l = 8 N_{ls}^2 I_l / T_s^3$; dotted: limits as $\tau_s\to\infty$, Table 1)",
