@@ -144,6 +144,13 @@ def test_fixed_route_and_general_iteration_agree() -> None:
     assert np.array_equal(fast.reasons, slow.reasons)
     ok = fast.reasons == 0
     assert np.max(np.abs(fast.k[ok] / slow.k[ok] - 1.0)) < 1e-12
+    # out of reach (the fixed route finds them by their floor after its first pass): the same floor, the checks'
+    # headroom on the current limit, and a voltage that runs all of the move at the limit
+    out = ((fast.reasons & CLAMP) != 0) & (slow.clamp_floor > 0.0)  # (floor 0: a limit that cannot even start it)
+    assert out.sum() >= 5
+    assert np.max(np.abs(fast.clamp_floor[out] / slow.clamp_floor[out] - 1.0)) < 1e-9
+    assert np.all(fast.clamp_floor[out] > p["ts"][out])
+    assert np.all(fast.clamped_time[out] == pytest.approx(fast.stop_time[out], rel=1e-9))
 
 
 def test_a_limit_that_cannot_hold_or_start_the_load() -> None:
