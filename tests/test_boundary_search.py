@@ -162,3 +162,30 @@ def test_a_limit_that_does_not_move_with_the_time_is_not_searched_on(plateau: fl
     assert len(calls) <= 10, calls
     _, tightest = _search(f, -4.93, -1.016, 1e-10)
     assert len(tightest) >= 20, tightest
+
+
+def test_a_floor_the_solver_cannot_resolve_is_answered_within_its_tolerance() -> None:
+    """A servo drive's floor (its move at the current limit throughout, ``ln T_f``): below it the limit's own
+    headroom ``1 - T_f / T`` is the only value; within ~3e-9 above it the servo solver may fail to converge
+    (a failure without a headroom).  Given the floor, the search does not try points within ``_FLOOR_TOL / 2``
+    of it and takes a passing end within ``_FLOOR_TOL`` of it: within 1e-8 of the floor in at most 4 checks (3
+    here; without the floor 12, bisecting down to the spurious failures' edge; on robot_arm with a servo drive the
+    engine's shortest move took 37 rounds of checks before, 18 now)."""
+    from motorsel.core.axis_checks import _FLOOR_TOL
+
+    ln_f = -1.6
+
+    def check(at: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        calls.append(at.size)
+        head = -np.expm1(ln_f - x)  # 1 - T_f / T: < 0 below the floor
+        spurious = (x > ln_f) & (x - ln_f < 3e-9)
+        return (head >= 0.0) & ~spurious, np.where(spurious, 0.5, head)
+
+    for floor, most in ((np.array([ln_f]), 4), (None, 60)):
+        calls: list[int] = []
+        lo, hi = np.array([ln_f - 0.3]), np.array([ln_f + 1e-6])
+        x = _boundary(check, lo, hi, check(np.arange(1), lo)[1], check(np.arange(1), hi)[1], 1e-10, floor)
+        assert 0.0 < x[0] - ln_f <= (_FLOOR_TOL if floor is not None else 1e-8)
+        assert len(calls) - 2 <= most, calls
+        if floor is None:
+            assert len(calls) - 2 >= 10, calls

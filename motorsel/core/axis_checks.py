@@ -43,6 +43,9 @@ from motorsel.core.spec import (
 from motorsel.core.transmission import Chain, axis_chain
 
 _BISECT = 60  # most steps of the boundary search (:func:`_boundary`; from a bracket of width 4 to 1e-10, 44)
+_ABOVE_FLOOR = 1e-6  # [ln T] a servo drive's failing end moved this far above its floor (closer, within ~3e-9 of
+# it, the servo solver can fail to converge: a spurious failure the search would then bisect down to)
+_FLOOR_TOL = 1e-8  # [ln T] a shortest move this close to a servo drive's floor is the floor's (to 1e-8)
 _SLACK = 8.0  # steps the boundary search may take beyond bisection's (the ITP projection's n0: room for the secant)
 
 
@@ -318,7 +321,8 @@ def _headroom(c: dict, bits: int) -> FloatArray:
     return math.log1p(LIMIT_RTOL) - np.log1p(-np.minimum(h, 1.0 - 1e-9))
 
 
-def _boundary(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: FloatArray, width: float) -> FloatArray:
+def _boundary(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: FloatArray, width: float,
+              floor: FloatArray | None = None) -> FloatArray:  # fmt: skip
     """The boundary between ``lo`` (fails) and ``hi`` (passes) of ``check(at, x) -> (passes, headroom)``, to a
     bracket ``width`` wide.  The headroom is one per candidate (shape ``(n,)``) or one per limit and candidate
     (``(L, n)``: the tightest is the smallest).  Regula falsi with the Anderson-Bjorck rule (when the same end
@@ -334,7 +338,9 @@ def _boundary(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: Flo
     midpoint).  Returns the passing end once the bracket is ``width`` wide or the tightest headroom there is
     zero to its rounding; a failing end whose tightest headroom is zero to its rounding is the boundary too: the
     next point is then ``width / 2`` above it.  Those two tests read the headroom each end was checked with,
-    never the scaled one."""
+    never the scaled one.  ``floor`` (per candidate, ``-inf``: none): a bound no boundary lies below (a servo
+    drive's move at its current limit throughout, in ``ln T``); no point is tried within ``_FLOOR_TOL / 2`` of it
+    and a passing end within ``_FLOOR_TOL`` of it is the answer (closer, the servo solver can fail to converge)."""
     lo, hi = lo.copy(), hi.copy()
     f_lo = np.array(f_lo, dtype=np.float64, ndmin=2)  # (L, n), as scaled
     f_hi = np.array(f_hi, dtype=np.float64, ndmin=2)
@@ -348,6 +354,8 @@ def _boundary(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: Flo
         # (a passing end whose headroom is zero to its rounding, of either sign: the boundary itself; bisecting
         # on would only try failing points below it)
         act = act[((hi[act] - lo[act]) > width) & ~(np.abs(g_hi[act]) <= 1e-13)]
+        if floor is not None:
+            act = act[hi[act] - floor[act] > _FLOOR_TOL]
         if act.size == 0:
             break
         lw, h, fl_all, fh_all = lo[act], hi[act], f_lo[:, act], f_hi[:, act]
@@ -362,6 +370,8 @@ def _boundary(check, lo: FloatArray, hi: FloatArray, f_lo: FloatArray, f_hi: Flo
         usable = usable_all[pick, cols]
         mid = np.where(usable, np.clip(sec, half - r, half + r), half)
         mid = np.where(np.abs(g_lo[act]) <= 1e-13, np.minimum(lw + eps, mid), mid)
+        if floor is not None:
+            mid = np.maximum(mid, floor[act] + 0.5 * _FLOOR_TOL)
         ok, f_all = check(act, mid)
         f_all = np.array(f_all, dtype=np.float64, ndmin=2)
         f = f_all[pick, cols]
@@ -422,6 +432,11 @@ def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10, at_ts:
     keys = [b for b in at_ts["headroom"] if b & _ALL_LIMITS]
     cl = keys.index(CURRENT_LIMITED) if CURRENT_LIMITED in keys else None  # a servo drive: its floor's row
     f_lo = np.zeros(f_hi.shape)
+    ln_floor = np.full(n, -np.inf)  # a servo drive's floor where seen (its limit's headroom is 1 - T_floor / T)
+    if cl is not None:  # (found at T_s where the limit binds there; the headroom of one not found is inf)
+        with np.errstate(invalid="ignore"):
+            seen = f_hi[cl] < 20.0
+        ln_floor[seen] = math.log(ts) + math.log1p(LIMIT_RTOL) - f_hi[cl][seen]
     tried = np.zeros(n, dtype=bool)  # tried again just above the servo's floor
     b_lo, b_f = np.zeros(n), np.zeros(f_hi.shape)  # where it was below it
     act = all_
@@ -436,9 +451,10 @@ def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10, at_ts:
             # to search on: the failing end again just above the floor (T_floor from its headroom 1 - T_floor / T)
             with np.errstate(invalid="ignore"):
                 ln_fl = lo[act] + math.log1p(LIMIT_RTOL) - f[cl]
-                up = ~ok & ~tried[act] & (f[cl] < 0.0) & np.isfinite(ln_fl) & (ln_fl + width < hi[act])
+                up = ~ok & ~tried[act] & (f[cl] < 0.0) & np.isfinite(ln_fl) & (ln_fl + _ABOVE_FLOOR < hi[act])
             q = act[up]
-            b_lo[q], b_f[:, q], lo[q], tried[q] = lo[q], f[:, up], ln_fl[up] + width, True
+            ln_floor[q] = ln_fl[up]
+            b_lo[q], b_f[:, q], lo[q], tried[q] = lo[q], f[:, up], ln_fl[up] + _ABOVE_FLOOR, True
         ext = ok & ~back
         p = act[ext]  # still feasible: each limit's secant through the two passing points, the nearest zero
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -451,4 +467,4 @@ def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10, at_ts:
         act = np.sort(np.concatenate([p, act[up]]))
         if act.size == 0:
             break
-    return np.exp(_boundary(check, lo, hi, f_lo, f_hi, width))
+    return np.exp(_boundary(check, lo, hi, f_lo, f_hi, width, ln_floor if cl is not None else None))
