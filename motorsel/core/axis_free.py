@@ -38,7 +38,9 @@ def _objective(sub: Sub, ratio: FloatArray, objective: str) -> FloatArray:
             value = r.copper_loss
         else:
             value = r.k
-        bad = (r.reasons & (bangbang.JAM | bangbang.BAD_INPUT | bangbang.NO_CONVERGENCE)) != 0
+        # (CLAMP: a servo drive's current limit cannot make the move at that ratio at any voltage, or cannot even
+        # start or hold the load: its k is 0 or the arbitrary one that runs all of the move at the limit)
+        bad = (r.reasons & (bangbang.JAM | bangbang.BAD_INPUT | bangbang.NO_CONVERGENCE | bangbang.CLAMP)) != 0
         value = np.where(bad, np.inf, value)
         worst = worst + value if total else np.maximum(worst, value)
     return worst

@@ -1,0 +1,52 @@
+"""The free gear's ratio with a servo drive, against a scan of pinned ratios.
+
+With a servo drive the current limit cannot make the move at every ratio: on the robot arm (gravity on the
+arm, 10 A) a low ratio cannot even hold the arm, and the solver then reports ``CLAMP`` with a voltage scale of
+0 (or, out of reach at any voltage, the one that runs all of the move at the limit).  The free gear's search
+took those values as the least voltage and put 952 of the 1,035 motors' ideal gears at ``ratio_min``, 1:1,
+rejected for the current limit, and the table showed "(1.00)" as the ratio every motor needs (the voltage
+drive's 43-61:1).  Here, for two motors of the example, the engine's free gear is compared with the ideal gear
+pinned at each of 81 ratios (``ratio_min = ratio_max``) on their own: no pinned ratio the drive can make needs
+less voltage, the engine's is within one scan step of the best one, and it is not rejected for the current
+limit.  The winding is held at 90 degC, so that every evaluation sees the same resistance.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+from engine_helpers import motor_alone
+from selection_helpers import bundled_catalog, bundled_db_url  # noqa: F401
+
+from motorsel.core.engine import evaluate
+from motorsel.core.spec import CURRENT_LIMITED
+from motorsel.move import parse_move_text
+from motorsel.selection import evaluated_spec
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "data" / "examples" / "robot_arm.toml"
+
+
+@pytest.mark.parametrize("part", ["236670", "272770"])
+def test_the_servo_drives_free_gear_is_the_least_voltage_it_can_make(part: str, bundled_catalog) -> None:  # noqa: F811
+    move = evaluated_spec(parse_move_text(EXAMPLE.read_text(encoding="utf-8"), source=str(EXAMPLE)))
+    move = dataclasses.replace(move, drive_mode="servo", kinds=("gear",), winding_temperature=363.15)
+    cat = motor_alone(bundled_catalog, "maxon", part)
+    res = evaluate(move, cat)
+    assert res.coupling.size == 1
+    g, u = float(res.gear_ratio[0]), float(res.voltage[0])
+    assert not res.reasons[0] & CURRENT_LIMITED
+    scan = np.geomspace(move.ratio_min, move.ratio_max, 81)
+    volts = np.full(scan.size, np.inf)
+    for i, gi in enumerate(scan):
+        r = evaluate(dataclasses.replace(move, ratio_min=float(gi), ratio_max=float(gi)), cat)
+        if not r.reasons[0] & CURRENT_LIMITED:
+            volts[i] = r.voltage[0]
+    assert np.isfinite(volts).sum() >= 10  # the drive makes the move over a range of ratios, not at the low ones
+    assert not np.isfinite(volts[0])  # (1:1 cannot hold the arm at 10 A)
+    best = int(np.argmin(volts))
+    assert u <= volts[best] * (1.0 + 1e-9)
+    step = np.log(scan[1] / scan[0])
+    assert abs(np.log(g / scan[best])) <= step
