@@ -265,6 +265,12 @@ def checks(s: Setup, sub: Sub, ratio: FloatArray, move_time: FloatArray | float)
         for b in (VOLTAGE, SPEED, GEARHEAD_TORQUE, GEARHEAD_CONTINUOUS, THERMAL, WINDING):
             heads[b] = np.where(beyond, np.inf, heads[b])
     margin = np.minimum.reduce([margin, *(h for b, h in heads.items() if b != CURRENT_LIMITED)])
+    if s.i_max is not None:  # out of the servo's reach: over by its floor (1 - T_floor / T_s < 0), not "inf" from
+        # the other limits it has no value for (that ranked it first among the rejected, "closest to feasible");
+        # a direction whose limit cannot even start or hold the load (no floor) is the furthest
+        none = np.logical_or.reduce([((r.reasons & bangbang.CLAMP) != 0) & (r.clamp_floor <= 0.0)
+                                     for r in res.values()])  # fmt: skip
+        margin = np.where(beyond, np.where(none, -np.inf, heads[CURRENT_LIMITED]), margin)
     over = (fraction > 1.0 + LIMIT_RTOL) & ~np.isfinite(p.winding_limit[idx])
     reasons |= np.where(over, np.uint32(OVERDRIVE), np.uint32(0))
     heads[OVERDRIVE] = np.where(np.isfinite(p.winding_limit[idx]), np.inf, 1.0 - fraction)

@@ -1,4 +1,5 @@
-"""The free gear's ratio with a servo drive, against a scan of pinned ratios.
+"""The servo drive in the engine: the free gear's ratio against a scan of pinned ratios, and the margin of a
+candidate out of the drive's reach.
 
 With a servo drive the current limit cannot make the move at every ratio: on the robot arm (gravity on the
 arm, 10 A) a low ratio cannot even hold the arm, and the solver then reports ``CLAMP`` with a voltage scale of
@@ -18,12 +19,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from engine_helpers import motor_alone
+from engine_helpers import motor_alone, sub_catalog
 from selection_helpers import bundled_catalog, bundled_db_url  # noqa: F401
 
+from motorsel.core import thermal
 from motorsel.core.engine import evaluate
+from motorsel.core.engine_axis import solved_moves
+from motorsel.core.moves.bangbang import CLAMP
 from motorsel.core.spec import CURRENT_LIMITED
 from motorsel.move import parse_move_text
+from motorsel.rank_screen import rejected_order
 from motorsel.selection import evaluated_spec
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "data" / "examples" / "robot_arm.toml"
@@ -50,3 +55,33 @@ def test_the_servo_drives_free_gear_is_the_least_voltage_it_can_make(part: str, 
     assert u <= volts[best] * (1.0 + 1e-9)
     step = np.log(scan[1] / scan[0])
     assert abs(np.log(g / scan[best])) <= step
+
+
+def test_a_candidate_out_of_reach_is_over_by_its_floor(bundled_catalog) -> None:  # noqa: F811
+    """A candidate the current limit cannot move in ``T_s`` at any voltage has no value for the other limits; its
+    margin is its floor's, ``1 - T_floor / T_s < 0`` (``-inf`` where the limit cannot even hold the load), not
+    the ``inf`` the other limits left (which listed it first among the rejected, "closest to feasible")."""
+    move = evaluated_spec(parse_move_text(EXAMPLE.read_text(encoding="utf-8"), source=str(EXAMPLE)))
+    move = dataclasses.replace(move, drive_mode="servo", winding_temperature=363.15)
+    motors = np.arange(0, len(bundled_catalog.motors), 25)
+    pairs = np.flatnonzero(np.isin(bundled_catalog.pairs.motor_index, motors))
+    cat = sub_catalog(bundled_catalog, motors, pairs)
+    res = evaluate(move, cat)
+    out = np.flatnonzero((res.reasons & CURRENT_LIMITED) != 0)
+    assert out.size >= 20
+    assert np.all(res.margin[out] < 0.0)
+    factor = np.full(len(res), thermal.resistance_at(1.0, 363.15))  # (the winding held there)
+    ok, moves = solved_moves(move, cat, res.gear_ratio, res.rho, factor)
+    floor = np.maximum.reduce([m.result.clamp_floor for m in moves.values()])
+    # a direction the limit cannot even start or hold (CLAMP, no floor: the robot arm's lift at a low ratio)
+    stuck = np.logical_or.reduce([(m.result.reasons & CLAMP != 0) & (m.result.clamp_floor <= 0.0)
+                                  for m in moves.values()])  # fmt: skip
+    pos = np.searchsorted(ok, out)
+    reach = ~stuck[pos]
+    assert reach.sum() >= 10 and (~reach).sum() >= 10
+    np.testing.assert_allclose(res.margin[out[reach]], 1.0 - floor[pos[reach]] / move.move_time, rtol=1e-12)
+    assert np.all(np.isneginf(res.margin[out[~reach]]))
+    order = rejected_order(res, res.coupling != 0)
+    first_out = np.flatnonzero(np.isin(order, out))[0]
+    assert np.all(res.margin[order[:first_out]] >= res.margin[order[first_out]])
+    assert first_out > 0  # candidates over an ordinary limit come first
