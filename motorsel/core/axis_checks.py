@@ -439,10 +439,10 @@ def shortest(s: Setup, sub: Sub, ratio: FloatArray, width: float = 1e-10, at_ts:
     cl = keys.index(CURRENT_LIMITED) if CURRENT_LIMITED in keys else None  # a servo drive: its floor's row
     f_lo = np.zeros(f_hi.shape)
     ln_floor = np.full(n, -np.inf)  # a servo drive's floor where seen (its limit's headroom is 1 - T_floor / T)
-    if cl is not None:  # (found at T_s where the limit binds there; the headroom of one not found is inf)
+    if cl is not None:  # (found at T_s where the limit binds there: 1 - T_floor / T_s; inf where not found)
+        head = at_ts["headroom"][CURRENT_LIMITED]
         with np.errstate(invalid="ignore"):
-            seen = f_hi[cl] < 20.0
-        ln_floor[seen] = math.log(ts) + math.log1p(LIMIT_RTOL) - f_hi[cl][seen]
+            ln_floor = np.where(np.isfinite(head), math.log(ts) + np.log1p(-head), -np.inf)
     tried = np.zeros(n, dtype=bool)  # tried again just above the servo's floor
     b_lo, b_f = np.zeros(n), np.zeros(f_hi.shape)  # where it was below it
     act = all_
