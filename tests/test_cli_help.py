@@ -39,13 +39,13 @@ def _help(path: list[str]) -> str:
 
 
 def _flat(text: str) -> str:
-    """The text as one line: rich's panel borders gone, every run of white space one space."""
-    return " ".join(re.sub(r"[│╭╮╰╯─]", " ", text).split())
+    """The text as one line: every run of white space one space."""
+    return " ".join(text.split())
 
 
 def _shown(source: str) -> str:
-    """What a help source text should read as: ``\\[`` is rich's escape of a literal ``[``."""
-    return _flat(source.replace("\\[", "["))
+    """What a help source text should read as."""
+    return _flat(source)
 
 
 def test_the_tree_holds_every_command() -> None:
@@ -81,10 +81,26 @@ def test_flags_show_as_flags(path: list[str]) -> None:
     out = _help(path)
     assert "<bool>" not in out
     flags = [o for p in cmd.params if getattr(p, "is_flag", False) for o in p.opts]  # type: ignore[attr-defined]
-    rows = [ln.strip("│ ") for ln in out.splitlines() if ln.startswith("│ -")]  # the options panel's rows
+    rows = [ln.strip() for ln in out.splitlines() if re.match(r"\s+-", ln)]  # the Options list's rows
     for flag in flags:
         (row,) = [r for r in rows if re.match(rf"{re.escape(flag)}\b", r)]
         assert re.match(rf"{re.escape(flag)}\s{{2,}}[A-Z]", row), row  # the flag, then its help: no type
+
+
+GROUPS = [p for p, c in COMMANDS if getattr(c, "commands", None)]
+
+
+@pytest.mark.parametrize("path", GROUPS, ids=lambda p: " ".join(p) or "motorsel")
+def test_a_group_lists_each_command_with_its_whole_description(path: list[str]) -> None:
+    """click's plain help cuts a command's line at its first sentence or the terminal's width ("..."): each command's
+    line in its group's list is its help's first paragraph, whole, at 80 columns too."""
+    cmd = dict((tuple(p), c) for p, c in COMMANDS)[tuple(path)]
+    res = CliRunner().invoke(app, [*path, "--help"], env={"COLUMNS": "80"}, catch_exceptions=False)
+    listing = _flat(res.stdout.split("Commands:", 1)[1])
+    for name, sub in cmd.commands.items():  # type: ignore[attr-defined]
+        first = (sub.help or "").split("\n\n")[0]
+        assert f"{name} {_flat(first)}" in listing, (name, listing)
+    assert "..." not in listing.replace("0.05 ... 50", "")  # fig1's own "Gamma = 0.05 ... 50"
 
 
 def test_rank_help_names_the_tables_and_points_to_the_reference() -> None:
@@ -111,7 +127,7 @@ def test_catalog_export_help_keeps_the_unit_of_its_header() -> None:
 
 @pytest.mark.parametrize("path", [p for p, _ in COMMANDS], ids=lambda p: " ".join(p) or "motorsel")
 def test_paragraphs_are_left_to_the_terminal_to_wrap(path: list[str]) -> None:
-    """Typer's rich help keeps a docstring's line breaks: written at 120 columns, it broke mid-sentence at 80."""
+    """A docstring's line breaks must not reach the help: written at 120 columns, it broke mid-sentence at 80."""
     cmd = dict((tuple(p), c) for p, c in COMMANDS)[tuple(path)]
     assert "\n" not in (cmd.help or "").replace("\n\n", ""), cmd.help  # type: ignore[attr-defined]
 

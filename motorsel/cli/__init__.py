@@ -10,9 +10,8 @@ import typer
 
 from motorsel import __version__
 from motorsel.cli import catalog, db, explain, importcmd, paper, rank
-from motorsel.cli._common import coerce_without_pydantic, reflow_help, show_flags_as_flags
+from motorsel.cli._common import coerce_without_pydantic, reflow_help
 
-show_flags_as_flags()
 coerce_without_pydantic()
 
 app = typer.Typer(
@@ -26,7 +25,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
-    rich_markup_mode="rich",
+    rich_markup_mode=None,
 )
 
 

@@ -1,6 +1,7 @@
 """Shared pieces of the command-line interface: consoles, error handling, common options.
 
-Kept light: only typer and rich are imported here, so ``motorsel --help`` stays fast.
+Kept light: only typer is imported here (rich inside the functions that print), so ``motorsel --help`` stays fast;
+the help is click's plain text (``rich_markup_mode=None``: rich's help panels cost more than typer's own import).
 """
 
 from __future__ import annotations
@@ -69,57 +70,39 @@ MassOption = Annotated[
     typer.Option(
         "--mass",
         metavar="MASS",
-        help='The moving mass in place of the file\'s, e.g. "5 kg" (only for a move file with a linear \\[mechanism]).',
+        help='The moving mass in place of the file\'s, e.g. "5 kg" (only for a move file with a linear [mechanism]).',
         show_default=False,
     ),
 ]
 
 
 def reflow(text: str | None) -> str | None:
-    """A help text with each paragraph on one line (paragraphs apart by an empty line), for the terminal to wrap.
-
-    Typer's rich help keeps every line break of a docstring, so a paragraph written at 120 columns breaks
-    mid-sentence on an 80-column terminal ("does not" / "find").
-    """
+    """A help text with each paragraph on one line (paragraphs apart by an empty line), for the terminal to wrap:
+    a paragraph written at 120 columns must not break mid-sentence on an 80-column terminal."""
     if text is None:
         return None
     paragraphs = inspect.cleandoc(text).split("\n\n")
     return "\n\n".join(" ".join(p.split()) for p in paragraphs)
 
 
+def _first_paragraph(text: str | None) -> str | None:
+    return None if text is None else text.split("\n\n", 1)[0]
+
+
 def reflow_help(app: Any) -> None:
-    """:func:`reflow` the help of ``app``, its commands and its groups (recursively), as typer will show them."""
+    """:func:`reflow` the help of ``app``, its commands and its groups (recursively), as typer will show them; each
+    command's line in its group's list is its help's first paragraph, whole (click would cut it at the first
+    sentence or at the terminal's width with "...")."""
     if isinstance(getattr(app.info, "help", None), str):
         app.info.help = reflow(app.info.help)
     for info in app.registered_commands:
         info.help = reflow(info.help if isinstance(info.help, str) else inspect.getdoc(info.callback))
+        if info.short_help is None:
+            info.short_help = _first_paragraph(info.help)
     for group in app.registered_groups:
         reflow_help(group.typer_instance)
-
-
-def show_flags_as_flags() -> None:
-    """Show an on/off option in ``--help`` as a flag (``--json``), not as ``--json <bool>`` as if it took a value.
-
-    Typer 0.2x prints every option's type in the help's type column, flags included (``--help <bool>``);
-    click shows none for a flag.  This wraps ``TyperOption.display_type_rich`` (the only hook that column has)
-    so that it shows nothing for a flag without a metavar; other options are untouched.  Guarded: a typer
-    without that method is left as it is, and a second call does nothing.
-    """
-    try:
-        from typer.core import TyperOption
-    except ImportError:  # pragma: no cover - a typer without the class: its own help is used
-        return
-    original = getattr(TyperOption, "display_type_rich", None)
-    if original is None or getattr(original, "_motorsel_flags", False):
-        return
-
-    def display_type_rich(self: Any, ctx: Any) -> str | None:
-        if getattr(self, "is_flag", False) and self.metavar is None:
-            return None
-        return original(self, ctx)
-
-    display_type_rich._motorsel_flags = True  # type: ignore[attr-defined]
-    TyperOption.display_type_rich = display_type_rich  # type: ignore[method-assign]
+        if not isinstance(group.short_help, str):  # unset: typer's DefaultPlaceholder
+            group.short_help = _first_paragraph(group.typer_instance.info.help)
 
 
 def coerce_without_pydantic() -> None:
@@ -143,7 +126,7 @@ def coerce_without_pydantic() -> None:
     Anything else (a number typed on the command line, choices, other lists, files, parsers) goes to typer's own
     coercer, built at its first use.  This wraps ``_TyperParameter.get_runtime_param`` (its only caller is
     ``process_value``); ``tests/test_cli_coercion.py`` compares the answers with typer's.  Guarded like
-    :func:`show_flags_as_flags`: a typer without these names is left as it is, and a second call does nothing.
+    a version check: a typer without these names is left as it is, and a second call does nothing.
     """
     try:
         from pathlib import Path

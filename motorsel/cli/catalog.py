@@ -19,6 +19,7 @@ app = typer.Typer(
         "export.\n\nExample: motorsel catalog search EC-max16"
     ),
     no_args_is_help=True,
+    rich_markup_mode=None,
 )
 
 VendorOption = Annotated[str | None, typer.Option("--vendor", help="Only this vendor (case-insensitive).")]
@@ -382,7 +383,7 @@ def check_command(as_json: JsonOption = False, db: DbOption = None) -> None:
 @cli_errors
 def export_command(
     file: Annotated[
-        Path, typer.Argument(metavar="FILE", help="CSV file to write (motorsel format: header `field \\[unit]`, SI).")
+        Path, typer.Argument(metavar="FILE", help="CSV file to write (motorsel format: header `field [unit]`, SI).")
     ],
     table: Annotated[str, typer.Option("--table", help="motor or gearhead.")] = "motor",
     vendor: VendorOption = None,

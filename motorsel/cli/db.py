@@ -17,6 +17,7 @@ app = typer.Typer(
         "Example: motorsel db upgrade --db sqlite:///motors.sqlite"
     ),
     no_args_is_help=True,
+    rich_markup_mode=None,
 )
 
 

@@ -40,11 +40,11 @@ the speed-torque path (with the motor's continuous and intermittent ranges, the 
 operating points against their limits), move time against gear ratio, series resistance, the candidate on the
 paper's Fig. 3, and every limit in per cent.
 
-For a real axis (a \\[mechanism], a mass or load forces) it shows the loaded move the engine solved, in the
+For a real axis (a [mechanism], a mass or load forces) it shows the loaded move the engine solved, in the
 axis's own units (travel, m/s, N) and at the motor: each direction's phases, peaks, the split of the motor
 torque between the load and the acceleration, energy and holding; --out writes three pictures (the move
 against time; the speed-torque plane with the load's torque line, the holding point, the motor's ranges and
-the operating points; the limits in %); for a duty cycle (\\[\\[cycle]]) also a Cycle table (each move with its
+the operating points; the limits in %); for a duty cycle ([[cycle]]) also a Cycle table (each move with its
 rest: distance, time, voltage, peaks, where its energy goes, its nearest limit; the totals), the bus and its
 shunt, the binding move and the winding's peak, and two more pictures (the cycle over two periods: speed,
 torque and current, travel and the winding temperature; the energy in and out per move and per cycle).
@@ -52,7 +52,7 @@ torque and current, travel and the winding temperature; the energy in and out pe
 Without --gearhead, --ratio or --direct: the motor's row in `motorsel rank` for the move file (its best
 feasible coupling; the free ideal gear where none is ranked), and where it stands there.  --time, --distance,
 --inertia and --mass replace the move file's values, as in `motorsel rank`; the verdict holds the candidate to
-the move file's \\[rank] margin (default 0.1) or --margin.
+the move file's [rank] margin (default 0.1) or --margin.
 
 Example: motorsel explain maxon 148867 data/examples/pick_and_place.toml --gearhead maxon 203115 --out figs
 """

@@ -19,6 +19,7 @@ app = typer.Typer(
         "Example: motorsel paper table1"
     ),
     no_args_is_help=True,
+    rich_markup_mode=None,
 )
 
 OutOption = Annotated[

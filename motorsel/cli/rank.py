@@ -117,9 +117,9 @@ def rank_command(
 ) -> None:
     """Rank every motor, motor + gearhead and direct-coupled motor of the catalogue for one move.
 
-    MOVE.toml is a move file: \\[load] inertia, distance, time (a real axis: a \\[mechanism] and the load's mass
-    and forces); optional \\[coupling], \\[drive], \\[duty], \\[filter] (vendors, kinds, mass and price limits)
-    and \\[rank].  Every table and key, with units and defaults: docs/move-file.md; examples in data/examples/.
+    MOVE.toml is a move file: [load] inertia, distance, time (a real axis: a [mechanism] and the load's mass
+    and forces); optional [coupling], [drive], [duty], [filter] (vendors, kinds, mass and price limits)
+    and [rank].  Every table and key, with units and defaults: docs/move-file.md; examples in data/examples/.
     Command-line options override the file; values with units are quoted text such as "48 V".
 
     By default it lists buyable couplings (catalogue gearheads, direct drive), one row per motor with its best
