@@ -87,21 +87,21 @@ def _absolute(cmds: dict[str, tuple[list[str], float]], env: dict[str, str], rep
 
 
 def _help_commands() -> list[list[str]]:
-    """``[]`` (the top level) and every command and group of the app, as argument lists."""
+    """``[]`` (the top level) and every command and group of the app, as argument lists (the root loads its
+    commands when asked: the click tree is walked through ``list_commands`` / ``get_command``)."""
     sys.path.insert(0, str(REPO))
     import typer
 
     from motorsel.cli import app
 
-    def walk(group: typer.Typer, prefix: list[str]) -> list[list[str]]:
+    def walk(cmd: object, prefix: list[str]) -> list[list[str]]:
         out = [prefix]
-        for info in group.registered_commands:
-            out.append([*prefix, info.name or info.callback.__name__])
-        for sub in group.registered_groups:
-            out += walk(sub.typer_instance, [*prefix, sub.name])
+        if hasattr(cmd, "list_commands"):
+            for name in cmd.list_commands(None):  # type: ignore[attr-defined]
+                out += walk(cmd.get_command(None, name), [*prefix, name])  # type: ignore[attr-defined]
         return out
 
-    return walk(app, [])
+    return walk(typer.main.get_command(app), [])
 
 
 def _stages(move: Path, env: dict[str, str], db: str | None) -> str:

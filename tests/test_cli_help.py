@@ -22,8 +22,9 @@ def _commands() -> list[tuple[list[str], object]]:
 
     def walk(cmd: object, path: list[str]) -> None:
         out.append((path, cmd))
-        for name, sub in sorted(getattr(cmd, "commands", {}).items()):
-            walk(sub, [*path, name])
+        if hasattr(cmd, "list_commands"):  # the root loads its commands when asked (motorsel.cli._LazyGroup)
+            for name in sorted(cmd.list_commands(None)):  # type: ignore[attr-defined]
+                walk(cmd.get_command(None, name), [*path, name])  # type: ignore[attr-defined]
 
     walk(typer.main.get_command(app), [])
     return out
@@ -87,7 +88,7 @@ def test_flags_show_as_flags(path: list[str]) -> None:
         assert re.match(rf"{re.escape(flag)}\s{{2,}}[A-Z]", row), row  # the flag, then its help: no type
 
 
-GROUPS = [p for p, c in COMMANDS if getattr(c, "commands", None)]
+GROUPS = [p for p, c in COMMANDS if hasattr(c, "list_commands")]
 
 
 @pytest.mark.parametrize("path", GROUPS, ids=lambda p: " ".join(p) or "motorsel")
@@ -97,10 +98,29 @@ def test_a_group_lists_each_command_with_its_whole_description(path: list[str]) 
     cmd = dict((tuple(p), c) for p, c in COMMANDS)[tuple(path)]
     res = CliRunner().invoke(app, [*path, "--help"], env={"COLUMNS": "80"}, catch_exceptions=False)
     listing = _flat(res.stdout.split("Commands:", 1)[1])
-    for name, sub in cmd.commands.items():  # type: ignore[attr-defined]
-        first = (sub.help or "").split("\n\n")[0]
+    for name in cmd.list_commands(None):  # type: ignore[attr-defined]
+        first = (cmd.get_command(None, name).help or "").split("\n\n")[0]  # type: ignore[attr-defined]
         assert f"{name} {_flat(first)}" in listing, (name, listing)
     assert "..." not in listing.replace("0.05 ... 50", "")  # fig1's own "Gamma = 0.05 ... 50"
+
+
+def test_the_root_loads_only_the_command_asked_for() -> None:
+    """``motorsel --help`` lists every command without importing one; ``motorsel rank`` imports rank's module alone
+    (in a fresh interpreter: this one has them all)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from typer.testing import CliRunner; from motorsel.cli import app; "
+        "r = CliRunner().invoke(app, sys.argv[1:]); assert r.exit_code == 0, r.output; "
+        "print(sorted(m for m in sys.modules if m.startswith('motorsel.cli.')))"
+    )
+    run = [sys.executable, "-c", code]
+    assert subprocess.run([*run, "--help"], capture_output=True, text=True, check=True).stdout.split() == [
+        "['motorsel.cli._common']"
+    ]
+    loaded = subprocess.run([*run, "rank", "--help"], capture_output=True, text=True, check=True).stdout
+    assert loaded.strip() == "['motorsel.cli._common', 'motorsel.cli.rank']"
 
 
 def test_rank_help_names_the_tables_and_points_to_the_reference() -> None:

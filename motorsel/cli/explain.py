@@ -30,7 +30,7 @@ from motorsel.cli._common import (
 if TYPE_CHECKING:
     from motorsel.explain import Explanation
 
-EXPLAIN_HELP = """Explain one motor (its row in `motorsel rank`, or a gearhead, a fixed ratio, direct) for a move.
+HELP = """Explain one motor (its row in `motorsel rank`, or a gearhead, a fixed ratio, direct) for a move.
 
 Prints the datasheet values used, the derived T_m, P_m, tau_s, P_l, the coupling and eta, the two phases of
 the move, currents, powers and each limit with its margin, how the same setup serves other distances and
