@@ -118,11 +118,15 @@ def test_candidate_is_ranks_candidate(explained, catalog, request_) -> None:
                     "inertia_ratio", "peak_force", "peak_linear_speed", "holding_current", "load_share", "up",
                     "down"):  # fmt: skip
             assert ex.candidate[key] == theirs[key], (kind, key)
+        # fit: the rated power over the motor's on its free gear (explain's one candidate has no free gear: it fell
+        # back to the paper's unloaded psi ratio, 1.04-3.5x rank's on the bundled axes)
+        assert ex.candidate["fit"] == pytest.approx(theirs["fit"], rel=1e-12), kind
         assert ex.candidate["rank"] == theirs["rank"]
         # the moves drawn are the engine's: each direction's voltage and peak current
         for d in ("up", "down"):
             assert ex.phases[d]["voltage"] == theirs[d]["voltage"]
             assert ex.phases[d]["peak_current"] == theirs[d]["peak_current"]
+    assert explained["gear"].candidate["fit"] == pytest.approx(1.0, rel=1e-12)  # the free gear against itself
 
 
 # ---- the loaded move against the ODE and hand formulas --------------------------------------------------------

@@ -52,7 +52,13 @@ from motorsel.explain.datasheet import (
     _one_candidate,
 )
 from motorsel.explain.lookup import _original_row, find_motor, find_pair
-from motorsel.explain.ranking import Coupling, place_in_ranking, ranked_coupling, ranking
+from motorsel.explain.ranking import (
+    Coupling,
+    free_gear_rated_power,
+    place_in_ranking,
+    ranked_coupling,
+    ranking,
+)
 from motorsel.explain.tables import _limits, _phases, direct_drive, general_moves
 from motorsel.move import MoveRequest, override
 from motorsel.rank_screen import engine_spec, screen
@@ -309,6 +315,9 @@ def explain(
     cand.update(place_in_ranking(request, ranked, arrays, mi, pi, coupling))
     cand["required_ratio"] = _required_ratio(spec, one) if coupling.kind != "gear" or coupling.ratio is not None else (
         cand["gear_ratio"])  # fmt: skip
+    ref = free_gear_rated_power(ranked, arrays, mi) if spec.axis is not None else None
+    if ref is not None:  # a real axis's fit: against the motor's free gear, which rank evaluated (one has none)
+        cand["fit"] = cand["required_rated_power"] / ref
     if bool(arrays.motors.flagged[mi]):
         cand["flagged"] = True
 

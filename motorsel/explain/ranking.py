@@ -62,6 +62,18 @@ def ranked_coupling(request: MoveRequest, ranked: Ranking, arrays: CatalogArrays
     return Coupling(kind)
 
 
+def free_gear_rated_power(ranked: Ranking, arrays: CatalogArrays, mi: int) -> float | None:
+    """The rated power motor ``mi`` needs on its free gear in ``ranked`` (the reference of a real axis's ``fit``,
+    :func:`motorsel.core.engine_axis._fit`); None where the ranking has no such row (the motor filtered out)."""
+    filtered, res = ranked
+    fm = _motor_in(filtered, arrays, mi)
+    if fm is None:
+        return None
+    row = np.flatnonzero((res.motor_index == fm) & (res.coupling == eng.COUPLINGS.index("gear")))
+    p = float(res.required_rated_power[row[0]]) if row.size else np.nan
+    return p if np.isfinite(p) and p > 0.0 else None
+
+
 def place_in_ranking(request: MoveRequest, ranked: Ranking, arrays: CatalogArrays, mi: int, pi: int,
                      coupling: Coupling) -> dict[str, Any]:  # fmt: skip
     """Where motor ``mi`` with ``coupling`` (``pi``: its pair, -1 for none) stands in ``ranked``:
