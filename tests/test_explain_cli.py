@@ -33,8 +33,9 @@ def test_report_names_every_section(bundled_db_url: str, move_file: Path) -> Non
     for text in ("Datasheet values used", "Derived: T_m =", "Coupling: gearhead maxon 203115", "alpha_r =",
                  "Drive: supply", "Limits", "gearhead peak torque", "Verdict: not feasible",
                  "Other moves with this setup", "Direct drive:", "Assumptions",
-                 "inductance is neglected", "2420 mNm"):  # fmt: skip
+                 "Inductance: L/R", "inductance is in the move", "2420 mNm"):  # fmt: skip
         assert text in out, text
+    assert "inductance is neglected" not in out  # (the assumptions said so beside "solved in the move")
 
 
 def test_json_matches_rank_and_has_curves(bundled_db_url: str, move_file: Path) -> None:  # noqa: F811

@@ -26,7 +26,7 @@ from motorsel.core import thermal
 from motorsel.core.engine import evaluate
 from motorsel.core.engine_axis import solved_moves
 from motorsel.core.moves.bangbang import CLAMP
-from motorsel.core.spec import CURRENT_LIMITED
+from motorsel.core.spec import CURRENT_LIMITED, GEARHEAD_CONTINUOUS, GEARHEAD_TORQUE, SPEED, THERMAL, VOLTAGE, WINDING
 from motorsel.move import parse_move_text
 from motorsel.rank_screen import rejected_order
 from motorsel.selection import evaluated_spec
@@ -85,3 +85,28 @@ def test_a_candidate_out_of_reach_is_over_by_its_floor(bundled_catalog) -> None:
     first_out = np.flatnonzero(np.isin(order, out))[0]
     assert np.all(res.margin[order[:first_out]] >= res.margin[order[first_out]])
     assert first_out > 0  # candidates over an ordinary limit come first
+
+
+def test_a_candidate_out_of_reach_reports_its_own_move(bundled_catalog) -> None:  # noqa: F811
+    """Out of reach, the engine solves the move at the current limit throughout, which takes the floor (longer than
+    ``T_s``): its cycle is that move and the file's rest, so the RMS current stays within the peak (the current
+    limit) and the time at the limit within the move (over ``T_s`` + rest they read up to 10.5 A RMS at a 10 A limit
+    and 219 ms at the limit in a 200 ms cycle); and the other limits' values, the slower move's, are no reasons
+    (its voltage is the one that runs that move at the limit: "supply voltage 1338 V > 48 V")."""
+    move = evaluated_spec(parse_move_text(EXAMPLE.read_text(encoding="utf-8"), source=str(EXAMPLE)))
+    move = dataclasses.replace(move, drive_mode="servo")  # the winding at the cycle's own heat, the rest 0.3 s
+    motors = np.arange(0, len(bundled_catalog.motors), 25)
+    pairs = np.flatnonzero(np.isin(bundled_catalog.pairs.motor_index, motors))
+    cat = sub_catalog(bundled_catalog, motors, pairs)
+    res = evaluate(move, cat)
+    out = np.flatnonzero((res.reasons & CURRENT_LIMITED) != 0)
+    assert out.size >= 20
+    clt, rms, peak = res.axis.current_limited_time[out], res.ratings.rms_current[out], res.peak_current[out]
+    floor = move.move_time * (1.0 - res.margin[out])  # (the margin is 1 - T_floor / T_s: the test above)
+    reach = np.isfinite(floor)
+    assert reach.sum() >= 10
+    assert np.all(rms[reach] <= peak[reach] * (1.0 + 1e-12))  # (no floor: no move, the RMS is the dwell's hold)
+    assert np.all(clt[reach] <= floor[reach] * (1.0 + 1e-9))
+    assert np.any(clt[reach] > move.move_time)  # (moves longer than T_s: the case that read wrong)
+    others = VOLTAGE | SPEED | GEARHEAD_TORQUE | GEARHEAD_CONTINUOUS | THERMAL | WINDING
+    assert not np.any(res.reasons[out] & others)

@@ -193,7 +193,7 @@ def limits_table(ex: Explanation) -> Any:
            "gearhead peak torque": ("N·m", 1.0), "gearhead RMS torque over the cycle": ("N·m", 1.0),
            "average motor dissipation": ("W", 1.0),
            "winding temperature rise in a move": ("K", 1.0)}  # fmt: skip
-    colour = {"ok": "green", "exceeded": "red", "unchecked": "yellow", "none": "dim"}
+    colour = {"ok": "green", "exceeded": "red", "unchecked": "yellow", "none": "dim", "no move": "dim"}
     for row in ex.limits:
         unit, k = fmt[row["check"]]
         status = {"none": "no limit given", "unchecked": "unchecked (no data)"}.get(row["status"], row["status"])

@@ -205,6 +205,12 @@ def checks(s: Setup, sub: Sub, ratio: FloatArray, move_time: FloatArray | float)
     r_m = p.resistance[idx]
     share = 1.0 / onep  # the motor's share of the copper loss (the rest heats the series resistor)
     times = {d: leg_time(s.legs[d], move, ts) for d in dirs}
+    if s.i_max is not None:  # a servo candidate out of reach (CLAMP) is solved as the move at the limit throughout,
+        # which takes its floor, longer than the time asked: its cycle is that move's, so its RMS stays within its
+        # peak and its time at the limit within its move (over T_s they read 10.5 A RMS at a 10 A limit)
+        # (a prescribed profile's move takes its time: no such case)
+        times = {d: np.where((r.reasons & bangbang.CLAMP) != 0, np.maximum(r.stop_time, times[d]), times[d])
+                 if hasattr(r, "stop_time") else times[d] for d, r in res.items()}  # fmt: skip
     dwells = {d: s.legs[d].dwell for d in dirs}
     period = sum(times[d] + dwells[d] for d in dirs)
     heat = {d: (r.copper_loss * share, r.holding_current**2 * r_m * dwells[d]) for d, r in res.items()}
@@ -227,8 +233,8 @@ def checks(s: Setup, sub: Sub, ratio: FloatArray, move_time: FloatArray | float)
             reasons |= np.where((r.reasons & bit) != 0, np.uint32(mine), np.uint32(0))
     voltage = w["k"] * p.nominal_voltage[idx]
     fraction = w["k"] / onep
-    p_move = w["copper_loss"] * share / ts
-    x = -np.expm1(-ts / p.winding_tau[idx])
+    p_move = np.maximum.reduce([r.copper_loss * share / times[d] for d, r in res.items()])
+    x = -np.expm1(-np.maximum.reduce([times[d] for d in dirs]) / p.winding_tau[idx])
     if move.cycle:  # the peak of the periodic steady state, every move and rest of the cycle in order
         rise = cycle.cycle_rise(s.p, idx, heat, times, dwells)
     elif move.dwell is None:
@@ -264,6 +270,9 @@ def checks(s: Setup, sub: Sub, ratio: FloatArray, move_time: FloatArray | float)
         beyond = (reasons & np.uint32(CURRENT_LIMITED)) != 0  # no move: the other limits' values mean nothing
         for b in (VOLTAGE, SPEED, GEARHEAD_TORQUE, GEARHEAD_CONTINUOUS, THERMAL, WINDING):
             heads[b] = np.where(beyond, np.inf, heads[b])
+            # nor are they its reasons (its voltage is the one that runs the slower move at the limit throughout:
+            # "supply voltage 1338 V > 48 V" beside "cannot make the move in the time at any voltage")
+            reasons = np.where(beyond, reasons & ~np.uint32(b), reasons)
     margin = np.minimum.reduce([margin, *(h for b, h in heads.items() if b != CURRENT_LIMITED)])
     if s.i_max is not None:  # out of the servo's reach: over by its floor (1 - T_floor / T_s < 0), not "inf" from
         # the other limits it has no value for (that ranked it first among the rejected, "closest to feasible");

@@ -81,6 +81,8 @@ ASSUMPTIONS: tuple[str, ...] = (
     "(the steady mean, at most the max winding temperature); a single move at R_25. Thermal limits are steady-state "
     "averages.",
 )
+INDUCTANCE_SOLVED = ("The winding inductance is in the move (its L / R is a visible share of the move): the "
+                     "time-optimal +U, -U, +U move of docs/inductance.md, the current continuous at each reversal.")
 
 
 @dataclass(frozen=True, repr=False)
@@ -103,7 +105,8 @@ class Explanation:
     phases : dict
         Acceleration and deceleration phases, reversal time and speeds.
     limits : list of dict
-        Each limit: name, value, limit, margin, status (``"ok"``, ``"exceeded"``, ``"unchecked"``, ``"none"``).
+        Each limit: name, value, limit, margin, status (``"ok"``, ``"exceeded"``, ``"unchecked"``, ``"none"``,
+        ``"no move"``).
     general : dict
         Time for other distances and distance in other times (Eqs. 51, 52), at the operating supply and at
         the voltage limit.
@@ -369,6 +372,8 @@ def explain(
         general=general,
         direct=direct,
         curves=curves,
+        assumptions=ASSUMPTIONS if with_l is None else tuple(
+            INDUCTANCE_SOLVED if a.startswith("The winding inductance") else a for a in ASSUMPTIONS),
         notes=notes,
         profiles=compare(cspec, one, res),
         operating_points=points,

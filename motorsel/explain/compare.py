@@ -126,7 +126,9 @@ def _rows(sm: SolvedMove, spec: eng.MoveSpec, distance: float, t_s: float, u_lim
     k_lim = u_lim / v_n
     i_max = spec.current_max
     rows: dict[str, dict[str, float]] = {}
-    rms_i = math.sqrt(float(r.copper_loss[0]) / res_ohm / t_s)
+    # over the move's own duration: T_s, or the floor of a servo drive that cannot make it in T_s (CLAMP: the move
+    # at the limit throughout, which takes longer; over T_s its RMS read above its peak)
+    rms_i = math.sqrt(float(r.copper_loss[0]) / res_ohm / max(float(r.stop_time[0]), t_s))
     tq = np.abs(kt * np.concatenate([r.accel_current[:, 0], r.brake_current[:, 0]]))
     rows["optimal"] = {
         "voltage": float(r.k[0]) * v_n,

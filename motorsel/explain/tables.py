@@ -61,18 +61,23 @@ def _limits(cand: dict[str, Any], res: eng.EngineResult) -> list[dict[str, Any]]
     rows = []
     reasons, unchecked = int(res.reasons[0]), int(res.unchecked[0])
     coupling = cand["coupling"]
+    # a servo drive that cannot make the move in the time at any voltage: the values are the slower move's at the
+    # current limit throughout (its voltage the one that runs it so), not a move to check
+    beyond = bool(reasons & eng.CURRENT_LIMITED)
     for bit, label, value_name, limit_name in _LIMIT_ROWS:
         value = float(getattr(res, value_name)[0])
         limit = float(getattr(res, limit_name)[0])
         if bit in (eng.GEARHEAD_TORQUE, eng.GEARHEAD_CONTINUOUS) and coupling != "gearhead":
             status = "none"
+        elif beyond and bit != eng.CURRENT:
+            status = "no move"
         elif unchecked & bit:
             status = "unchecked"
         elif not math.isfinite(limit):
             status = "none"
         else:
             status = "exceeded" if reasons & bit else "ok"
-        margin = (limit - value) / limit if math.isfinite(limit) and limit > 0 else None
+        margin = (limit - value) / limit if math.isfinite(limit) and limit > 0 and status != "no move" else None
         rows.append({"check": label, "value": value, "limit": limit, "margin": margin, "status": status})
     return rows
 
