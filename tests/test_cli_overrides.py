@@ -126,3 +126,32 @@ def test_explain_takes_the_same_options(bundled_db_url: str, tmp_path: Path) -> 
     with_option = explained(SCREW, "--mass", "5 kg")
     assert with_option == explained(_edited(tmp_path, SCREW, mass="5 kg"))
     assert with_option["move"]["axis"]["mass"] == pytest.approx(5.2)
+
+
+def test_explain_takes_the_drive_options_of_rank(bundled_db_url: str, tmp_path: Path) -> None:  # noqa: F811
+    """``explain --drive servo --current-max --voltage-max``, as ``rank`` takes them (``rank --drive servo`` then
+    ``explain`` explained the voltage drive: it had no such option): the candidate of the file with them written
+    in its ``[drive]``, and rank's own row."""
+
+    def explained(*args: object) -> dict:
+        res = run("explain", "maxon", "283860", *args, "--json", "--db", bundled_db_url)
+        assert res.exit_code == 0, res.output
+        data = json.loads(res.stdout)
+        data["move"].pop("source")
+        return data["candidate"] | {"move": data["move"]}
+
+    opts = ("--drive", "servo", "--current-max", "8 A", "--voltage-max", "36 V")
+    with_options = explained(SCREW, *opts)
+    text = SCREW.read_text(encoding="utf-8").replace('voltage_max = "48 V"\ncurrent_max = "10 A"\n',
+                                                     'voltage_max = "36 V"\ncurrent_max = "8 A"\nmode = "servo"\n')
+    assert 'mode = "servo"' in text
+    edited = tmp_path / "servo_ball_screw.toml"
+    edited.write_text(text, encoding="utf-8")
+    assert with_options == explained(edited)
+    assert with_options["drive_mode"] == "servo" and with_options["move"]["current_max"] == 8.0
+    ranked = json.loads(run("rank", SCREW, *opts, "--json", "--expand", "--top", "0", "--include-infeasible",
+                            "--kinds", "gear,gearhead,direct", "--db", bundled_db_url).stdout)  # fmt: skip
+    row = next(c for c in ranked["candidates"] if c["part_number"] == "283860"
+               and c["coupling"] == with_options["coupling"]
+               and c.get("gearhead_part_number") == with_options.get("gearhead_part_number"))  # fmt: skip
+    assert row["voltage"] == with_options["voltage"]

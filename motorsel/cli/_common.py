@@ -39,6 +39,35 @@ MarginOption = Annotated[
 
 # The move file's [load] values on the command line (rank, explain): read exactly as the file's own keys by
 # motorsel.move.load_move(..., load=load_options(...)), an error naming the option.
+VoltageMaxOption = Annotated[
+    str | None, typer.Option("--voltage-max", help='Supply voltage limit, e.g. "48 V".', show_default=False)
+]
+CurrentMaxOption = Annotated[
+    str | None, typer.Option("--current-max", help='Drive peak current limit, e.g. "10 A".', show_default=False)
+]
+DriveOption = Annotated[
+    str | None,
+    typer.Option("--drive", help="voltage | servo (current-limited: --current-max shapes the move).",
+                 show_default=False),
+]
+
+
+def drive_options(request: Any, voltage_max: str | None, current_max: str | None, drive: str | None) -> dict[str, Any]:
+    """The ``MoveSpec`` overrides of ``--voltage-max``, ``--current-max`` and ``--drive`` (given ones only; SI),
+    as ``rank`` and ``explain`` read them."""
+    from motorsel import move as mv
+
+    opts: dict[str, Any] = {}
+    if voltage_max is not None:
+        opts["voltage_max"] = mv.parse_limit(voltage_max, "voltage", "--voltage-max", "voltage_max")
+    if current_max is not None:
+        opts["current_max"] = mv.parse_limit(current_max, "current", "--current-max", "current_max")
+    if drive is not None:
+        has_current = current_max is not None or request.spec.current_max is not None
+        opts["drive_mode"] = mv.parse_drive_mode(drive, "--drive", has_current)
+    return opts
+
+
 TimeOption = Annotated[
     str | None,
     typer.Option(

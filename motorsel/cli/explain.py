@@ -13,15 +13,19 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from motorsel.cli._common import (
+    CurrentMaxOption,
     DbOption,
     DistanceOption,
+    DriveOption,
     InertiaOption,
     JsonOption,
     MarginOption,
     MassOption,
     TimeOption,
+    VoltageMaxOption,
     cli_errors,
     console,
+    drive_options,
     err_console,
     load_options,
     print_json,
@@ -85,6 +89,9 @@ def explain_command(
     inertia: InertiaOption = None,
     mass: MassOption = None,
     margin: MarginOption = None,
+    voltage_max: VoltageMaxOption = None,
+    current_max: CurrentMaxOption = None,
+    drive: DriveOption = None,
     as_json: JsonOption = False,
     db: DbOption = None,
 ) -> None:
@@ -113,6 +120,7 @@ def explain_command(
     request = mv.load_move(move_file, load=load_options(time, distance, inertia, mass))
     if margin is not None:
         request = mv.override(request, margin=mv.parse_margin(margin, "--margin"))
+    request = mv.override(request, **drive_options(request, voltage_max, current_max, drive))  # as rank's
     if out is not None:
         from motorsel.plots.explain_figs import check_out_dir
 

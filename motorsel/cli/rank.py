@@ -12,15 +12,19 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from motorsel.cli._common import (
+    CurrentMaxOption,
     DbOption,
     DistanceOption,
+    DriveOption,
     InertiaOption,
     JsonOption,
     MarginOption,
     MassOption,
     TimeOption,
+    VoltageMaxOption,
     cli_errors,
     console,
+    drive_options,
     err_console,
     load_options,
     print_json,
@@ -59,17 +63,9 @@ def rank_command(
         bool, typer.Option("--expand", help="List every coupling of a motor as its own row (default: one row per "
                            "motor, its best coupling).")
     ] = False,
-    voltage_max: Annotated[
-        str | None, typer.Option("--voltage-max", help='Supply voltage limit, e.g. "48 V".', show_default=False)
-    ] = None,
-    current_max: Annotated[
-        str | None, typer.Option("--current-max", help='Drive peak current limit, e.g. "10 A".', show_default=False)
-    ] = None,
-    drive: Annotated[
-        str | None,
-        typer.Option("--drive", help="voltage | servo (current-limited: --current-max shapes the move).",
-                     show_default=False),
-    ] = None,
+    voltage_max: VoltageMaxOption = None,
+    current_max: CurrentMaxOption = None,
+    drive: DriveOption = None,
     series_resistance: Annotated[
         str | None,
         typer.Option(
@@ -180,13 +176,7 @@ def _rank(
         opts["allow_unchecked"] = True
     if expand:
         opts["expand"] = True
-    if voltage_max is not None:
-        opts["voltage_max"] = mv.parse_limit(voltage_max, "voltage", "--voltage-max", "voltage_max")
-    if current_max is not None:
-        opts["current_max"] = mv.parse_limit(current_max, "current", "--current-max", "current_max")
-    if drive is not None:
-        has_current = current_max is not None or request.spec.current_max is not None
-        opts["drive_mode"] = mv.parse_drive_mode(drive, "--drive", has_current)
+    opts.update(drive_options(request, voltage_max, current_max, drive))
     if series_resistance is not None:
         mode, value = mv.parse_series_resistance(series_resistance, "--series-resistance")
         opts["series_resistance"], opts["series_value"] = mode, value
