@@ -118,6 +118,13 @@ def parse_profile(table: Mapping[str, Any], ctx: Context) -> dict[str, Any]:
                 bounds = f"{'>' if open_lo else '>='} {lo:g} and <= {hi:g}"
                 raise MoveFileError(f"{where} = {shown(table[key])}: must be {bounds}")
             kw[key] = x
+    kind = kw.get("profile", "optimal")
+    uses = {"trapezoid": ("accel_fraction",), "s-curve": ("accel_fraction", "jerk_fraction")}.get(kind, ())
+    for key in ("accel_fraction", "jerk_fraction"):  # a value the kind does not use would be ignored: refused
+        if key in table and key not in uses:
+            users = "the trapezoid and the s-curve take" if key == "accel_fraction" else "the s-curve takes"
+            raise MoveFileError(f"{ctx.where('profile', key)} = {shown(table[key])}: kind = {kind!r} has no {key} "
+                                f"(only {users} it)")
     return kw
 
 

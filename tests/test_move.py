@@ -128,6 +128,16 @@ def test_revolutions_and_other_units() -> None:
             "(valid keys in [drive]: mode, voltage_max, current_max, series_resistance, bus_capacitance, "
             "bus_voltage_max)",
         ),
+        (  # a value the profile's kind does not use is refused, not ignored
+            BASE + '[profile]\nkind = "triangle"\naccel_fraction = 0.3\n',
+            "m.toml line 7: [profile] accel_fraction = 0.3: kind = 'triangle' has no accel_fraction (only the "
+            "trapezoid and the s-curve take it)",
+        ),
+        (
+            BASE + "[profile]\njerk_fraction = 0.5\n",
+            "m.toml line 6: [profile] jerk_fraction = 0.5: kind = 'optimal' has no jerk_fraction (only the s-curve "
+            "takes it)",
+        ),
         (
             BASE + "[dutty]\ndwell = 1\n",
             "m.toml line 5: [dutty]: unknown table; did you mean 'duty'? "
