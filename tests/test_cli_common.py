@@ -56,3 +56,10 @@ def test_print_json_maps_non_finite_to_null(capsys) -> None:
         "2",
         "}",
     ]
+
+
+def test_print_json_writes_negative_zero_as_zero(capsys) -> None:
+    import numpy as np
+
+    print_json({"a": -0.0, "b": [np.float64(-0.0), -1e-300], "c": np.array([-0.0, 2.0])})
+    assert "".join(capsys.readouterr().out.split()) == '{"a":0.0,"b":[0.0,-1e-300],"c":[0.0,2.0]}'

@@ -317,9 +317,10 @@ def _json_default(obj: Any) -> Any:
 
 
 def _finite(obj: Any) -> Any:
-    """Replace inf/nan by None recursively (JSON has no infinity)."""
+    """Replace inf/nan by None recursively (JSON has no infinity), and -0.0 by 0.0 (a self-locking screw's load torque
+    read ``-0.0``)."""
     if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
+        return obj + 0.0 if math.isfinite(obj) else None
     if isinstance(obj, dict):
         return {k: _finite(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
