@@ -432,8 +432,11 @@ class RankResult:
                 units[f"cycle.{key}"] = unit
             for j, m in enumerate(rec["moves"], start=1):
                 for key, unit in CYCLE_MOVE_KEYS:
-                    cols.setdefault(f"cycle.{j}.{key}", [None] * i).append(m[key])
-                    units[f"cycle.{j}.{key}"] = unit
+                    name = f"cycle.{j}.{key}"
+                    if name not in cols:  # (not setdefault: its default, a list of i Nones, was built every time)
+                        cols[name] = [None] * i
+                    cols[name].append(m[key])
+                    units[name] = unit
         units.pop("cycle", None)
         for direction in ("up", "down"):
             values = cols.pop(direction, None)

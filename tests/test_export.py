@@ -143,3 +143,25 @@ def test_exported_file_mode_follows_the_umask(result: RankResult, tmp_path: Path
     finally:
         os.umask(old)
     assert out.stat().st_mode & 0o777 == 0o666 & ~umask
+
+
+def test_a_cycles_columns_are_its_records_flattened() -> None:
+    """A duty cycle's export columns (``cycle.period``, ``cycle.1.voltage``, ...) hold every candidate's ``cycle``
+    record of the JSON, row by row (they were built with a list of the rows before for every cell: quadratic, a
+    cycle's every-candidate export of the bundled catalogue took over 20 minutes)."""
+    import numpy as np
+
+    example = Path(__file__).resolve().parents[1] / "data" / "examples" / "cycle_vertical_lift.toml"
+    res = rank(example, small_catalog(), include_infeasible=True, top=0, expand=True)
+    df = res.to_dataframe(all_candidates=True)
+    assert len(df) >= 5
+    idx = np.concatenate([res._order, np.flatnonzero(~res.engine.feasible & res._listed)])  # to_dataframe's rows
+    records = [res.candidate(int(i)) for i in idx]
+    n_moves = len(records[0]["cycle"]["moves"])
+    assert n_moves >= 2
+    for row, rec in zip(df.to_dict("records"), records, strict=True):
+        assert row["part_number"] == rec["part_number"]
+        assert row["cycle.period"] == rec["cycle"]["period"]
+        for j, m in enumerate(rec["cycle"]["moves"], start=1):
+            assert row[f"cycle.{j}.voltage"] == m["voltage"]
+            assert row[f"cycle.{j}.energy_returned"] == m["energy_returned"]
