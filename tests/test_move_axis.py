@@ -165,6 +165,19 @@ def test_incline_sets_gravity_and_normal_force(
     assert a.direction == expected
 
 
+@pytest.mark.parametrize("incline", ['"90 deg"', '"-90 deg"', f'"{math.pi / 2!r} rad"'])
+def test_a_vertical_axis_has_no_normal_force(incline: str) -> None:
+    """No friction from a coefficient on a vertical axis: exactly 0, not ``mu m g cos(fl(pi / 2))`` = 5.4e-16 N,
+    which the header printed as "friction 5.40e-16 N"."""
+    text = ('[load]\nmass = "4 kg"\ndistance = "300 mm"\ntime = "1 s"\nfriction = 0.3\n'
+            f'incline = {incline}\n'
+            '[mechanism]\nkind = "rack_pinion"\npinion_diameter = "30 mm"\ninertia = 0\n')  # fmt: skip
+    a = _axis(text).axis
+    assert a is not None
+    assert a.friction == 0.0
+    assert a.gravity == pytest.approx(4 * G, rel=1e-15)
+
+
 def test_friction_force_instead_of_a_coefficient() -> None:
     a = _axis(SCREW.replace("friction = 0.05", 'friction_force = "3 N"')).axis
     assert a is not None and a.friction == 3.0

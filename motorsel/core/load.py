@@ -52,8 +52,10 @@ def gravity_force(mass: ArrayLike, incline: ArrayLike, g: float = STANDARD_GRAVI
 
 
 def normal_force(mass: ArrayLike, incline: ArrayLike, g: float = STANDARD_GRAVITY) -> FloatArray:
-    """Normal force on the guide ``m g |cos(incline)|`` [N]."""
-    return _arr(mass) * g * np.abs(np.cos(_arr(incline)))
+    """Normal force on the guide ``m g |cos(incline)|`` [N]; exactly 0 on a vertical axis (``cos`` of the nearest
+    float to ``pi / 2`` is 6e-17: "friction 5.40e-16 N" on a vertical lift)."""
+    c = np.abs(np.cos(_arr(incline)))
+    return _arr(mass) * g * np.where(c < 1e-15, 0.0, c)
 
 
 def coulomb_friction(
