@@ -344,3 +344,14 @@ def test_catalog_export_then_import_round_trips_formula_like_text(tmp_path: Path
     names = {r["part_number"]: r["name"] for r in json.loads(_run("catalog", "list", "--json", "--db", dst).stdout)}
     # (a cell's surrounding whitespace -- the tab- and CR-prefixed ones -- is stripped by every import)
     assert [names[f"P{i}"] for i in range(len(FORMULAS))] == [f.strip() for f in FORMULAS]
+
+
+def test_a_huge_number_is_printed_with_an_exponent() -> None:
+    """Beyond 1e7 a number is shown with its exponent, not as the digits of the float ("P_l = 540 000 000 000 000
+    128 W" for 150 mm in 1 us); below it, grouped digits as before."""
+    from motorsel.cli.rank import _g
+
+    assert _g(5.4e17) == "5.400e+17"
+    assert _g(-2.5e9) == "-2.500e+09"
+    assert _g(12345.6) == "12 346"
+    assert _g(9_999_999.0) == "9 999 999"

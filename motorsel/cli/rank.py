@@ -406,6 +406,8 @@ def _g(x: float | None) -> str:
     if x == 0:
         return "0"
     a = abs(x)
+    if a >= 1e7:  # beyond the digits a float holds or a reader counts ("540 000 000 000 000 128 W")
+        return f"{x:.3e}"
     if a >= 1000:
         return f"{x:,.0f}".replace(",", " ")
     if a >= 100:
