@@ -115,13 +115,18 @@ def test_a_bad_value_is_one_line_naming_the_option(tmp_path: Path, command, sour
     assert not out.exists() and not (tmp_path / "never-opened.sqlite").exists()  # read before any work
 
 
+def _explained(db: str, *args: object) -> dict:
+    """``explain maxon 283860 ARGS --json``: its candidate and its move (without the file's name)."""
+    res = run("explain", "maxon", "283860", *args, "--json", "--db", db)
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    data["move"].pop("source")
+    return data["candidate"] | {"move": data["move"]}
+
+
 def test_explain_takes_the_same_options(bundled_db_url: str, tmp_path: Path) -> None:  # noqa: F811
     def explained(*args: object) -> dict:
-        res = run("explain", "maxon", "283860", *args, "--json", "--db", bundled_db_url)
-        assert res.exit_code == 0, res.output
-        data = json.loads(res.stdout)
-        data["move"].pop("source")
-        return data["candidate"] | {"move": data["move"]}
+        return _explained(bundled_db_url, *args)
 
     with_option = explained(SCREW, "--mass", "5 kg")
     assert with_option == explained(_edited(tmp_path, SCREW, mass="5 kg"))
@@ -134,11 +139,7 @@ def test_explain_takes_the_drive_options_of_rank(bundled_db_url: str, tmp_path: 
     in its ``[drive]``, and rank's own row."""
 
     def explained(*args: object) -> dict:
-        res = run("explain", "maxon", "283860", *args, "--json", "--db", bundled_db_url)
-        assert res.exit_code == 0, res.output
-        data = json.loads(res.stdout)
-        data["move"].pop("source")
-        return data["candidate"] | {"move": data["move"]}
+        return _explained(bundled_db_url, *args)
 
     opts = ("--drive", "servo", "--current-max", "8 A", "--voltage-max", "36 V")
     with_options = explained(SCREW, *opts)

@@ -57,15 +57,20 @@ def test_the_servo_drives_free_gear_is_the_least_voltage_it_can_make(part: str, 
     assert abs(np.log(g / scan[best])) <= step
 
 
+def _every_25th_motor(catalog, winding_temperature: float | None):
+    """The robot arm with the servo drive, over every 25th motor of ``catalog`` and its gearheads."""
+    move = evaluated_spec(parse_move_text(EXAMPLE.read_text(encoding="utf-8"), source=str(EXAMPLE)))
+    move = dataclasses.replace(move, drive_mode="servo", winding_temperature=winding_temperature)
+    motors = np.arange(0, len(catalog.motors), 25)
+    pairs = np.flatnonzero(np.isin(catalog.pairs.motor_index, motors))
+    return move, sub_catalog(catalog, motors, pairs)
+
+
 def test_a_candidate_out_of_reach_is_over_by_its_floor(bundled_catalog) -> None:  # noqa: F811
     """A candidate the current limit cannot move in ``T_s`` at any voltage has no value for the other limits; its
     margin is its floor's, ``1 - T_floor / T_s < 0`` (``-inf`` where the limit cannot even hold the load), not
     the ``inf`` the other limits left (which listed it first among the rejected, "closest to feasible")."""
-    move = evaluated_spec(parse_move_text(EXAMPLE.read_text(encoding="utf-8"), source=str(EXAMPLE)))
-    move = dataclasses.replace(move, drive_mode="servo", winding_temperature=363.15)
-    motors = np.arange(0, len(bundled_catalog.motors), 25)
-    pairs = np.flatnonzero(np.isin(bundled_catalog.pairs.motor_index, motors))
-    cat = sub_catalog(bundled_catalog, motors, pairs)
+    move, cat = _every_25th_motor(bundled_catalog, winding_temperature=363.15)
     res = evaluate(move, cat)
     out = np.flatnonzero((res.reasons & CURRENT_LIMITED) != 0)
     assert out.size >= 20
@@ -93,11 +98,7 @@ def test_a_candidate_out_of_reach_reports_its_own_move(bundled_catalog) -> None:
     limit) and the time at the limit within the move (over ``T_s`` + rest they read up to 10.5 A RMS at a 10 A limit
     and 219 ms at the limit in a 200 ms cycle); and the other limits' values, the slower move's, are no reasons
     (its voltage is the one that runs that move at the limit: "supply voltage 1338 V > 48 V")."""
-    move = evaluated_spec(parse_move_text(EXAMPLE.read_text(encoding="utf-8"), source=str(EXAMPLE)))
-    move = dataclasses.replace(move, drive_mode="servo")  # the winding at the cycle's own heat, the rest 0.3 s
-    motors = np.arange(0, len(bundled_catalog.motors), 25)
-    pairs = np.flatnonzero(np.isin(bundled_catalog.pairs.motor_index, motors))
-    cat = sub_catalog(bundled_catalog, motors, pairs)
+    move, cat = _every_25th_motor(bundled_catalog, winding_temperature=None)  # the cycle's own heat, rest 0.3 s
     res = evaluate(move, cat)
     out = np.flatnonzero((res.reasons & CURRENT_LIMITED) != 0)
     assert out.size >= 20
