@@ -162,3 +162,26 @@ def test_labels_of_coinciding_points_fan_out() -> None:
     boxes = [Text.get_window_extent(t) for t in texts]  # the text itself, not its leader line
     assert [t.get_text() for t in texts] == [p[2] for p in points]
     assert not any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1 :])
+
+
+def test_the_utilisation_bars_of_a_move_the_servo_cannot_make() -> None:
+    """A servo drive out of reach: its limits other than the current have no value to judge ("no move" in the
+    limits table); the picture says so instead of "no limit given"."""
+    from types import SimpleNamespace
+
+    from motorsel.plots.explain_utilisation import bars, figure_utilisation
+
+    limits = [{"check": c, "value": 1.0, "limit": 2.0, "margin": None, "status": "no move"}
+              for c in ("supply voltage", "peak motor speed", "average motor dissipation")]  # fmt: skip
+    limits.insert(1, {"check": "peak current", "value": 10.0, "limit": 10.0, "margin": 0.0, "status": "ok"})
+    ex = SimpleNamespace(candidate={"coupling": "direct", "continuous_current": 1.0,
+                                    "continuous_torque_utilisation": 3.0},
+                         limits=limits, motor={"vendor": "v", "part_number": "p"},
+                         move=SimpleNamespace(cycle=(), drive_mode="servo", profile="optimal"))  # fmt: skip
+    rows = bars(ex)
+    assert [r["status"] for r in rows] == ["no move", "ok", "no move", "no move"]
+    assert [r["share"] for r in rows] == [None, 1.0, None, None]
+    fig = figure_utilisation(ex)
+    texts = [t.get_text() for t in fig.axes[0].texts]
+    assert texts.count("no move in the time: the drive's current limit cannot make it") == 3
+    assert "no limit given" not in texts

@@ -31,7 +31,7 @@ _LABELS = {
 
 def bars(ex: Explanation) -> list[dict[str, Any]]:
     """``[{"label", "share", "status"}]``: ``share`` = value / limit (None where there is none), ``status`` ok,
-    exceeded, unchecked or none."""
+    exceeded, unchecked, none or no move (a servo drive that cannot make the move in the time)."""
     out = []
     c = ex.candidate
     for row in ex.limits:
@@ -49,8 +49,8 @@ def bars(ex: Explanation) -> list[dict[str, Any]]:
         out.append({"label": "RMS current / continuous", "share": c["continuous_torque_utilisation"],
                     "status": heat["status"]})  # fmt: skip
     elif heat is not None:
-        out.append({"label": "RMS current / continuous", "share": None,
-                    "status": "unchecked" if heat["status"] == "unchecked" else "none"})  # fmt: skip
+        status = heat["status"] if heat["status"] in ("unchecked", "no move") else "none"
+        out.append({"label": "RMS current / continuous", "share": None, "status": status})
     return out
 
 
@@ -79,6 +79,7 @@ def figure_utilisation(ex: Explanation) -> Figure:
             ax.barh(y, 100 * top, color="none", edgecolor="0.6", hatch="///" if hatched else None, lw=0.6,
                     ls="-" if hatched else ":", label=label("not checked") if hatched else "_")  # fmt: skip
             none = "no gearhead" if r["label"].startswith("gearhead") and ex.candidate["coupling"] != "gearhead" \
+                else "no move in the time: the drive's current limit cannot make it" if r["status"] == "no move" \
                 else "no limit given"
             ax.text(2, y, "not checked (the catalogue lacks the value)" if hatched else none,
                     va="center", fontsize=8, color="0.3")  # fmt: skip
