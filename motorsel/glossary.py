@@ -43,8 +43,7 @@ KEY_TEXT: dict[str, str] = {
     "input_power_avg": "average electrical input power over the move",
     "motor_dissipation_avg": "average heat in the motor (over the cycle with a dwell)",
     "min_move_time": ("shortest move over the distance within every limit, with this ratio and series resistance; "
-                      "with a dwell at the winding resistance of the move in T_s (a shorter move's cycle is warmer: "
-                      "not iterated, within a few per cent, docs/drives.md)"),
+                      "with a dwell at the winding temperature of its own cycle (the same rests), docs/drives.md"),
     "winding_temperature_rise": "peak winding temperature above ambient at the end of a move",
     "voltage_limit": "the supply voltage limit: voltage_max, or (1 + rho) V_n without it",
     "current_limit": "the drive's current limit current_max; empty (null) when not given",

@@ -146,24 +146,41 @@ def check_candidate(res: EngineResult, j: int, move: MoveSpec, cat) -> None:
 
 def check_min_move_time(res: EngineResult, j: int, move: MoveSpec, cat, motor: tuple) -> None:
     """``min_move_time`` is the shortest move within every limit: re-planned in that time (same ratio and
-    rho), the ODE driven at the engine's voltage lands at rest in exactly that time, no limit is exceeded,
-    and one is met exactly (every limit's value rises with the voltage, so a shorter move breaks it)."""
+    series resistor), the ODE driven at the engine's voltage lands at rest in exactly that time, no limit is
+    exceeded, and one is met exactly (every limit's value rises with the voltage, so a shorter move breaks it).
+    With a dwell the winding is at that cycle's own temperature: found here from the ODE's heat (the move's
+    copper loss over the cycle through ``R_th,wh + R_th,ha``, at most the max winding temperature), iterated."""
     r_tot, r_m, k_e, k_t, inertia, g = motor
     t_min = float(res.min_move_time[j])
     assert 0.0 < t_min <= move.move_time * (1.0 + 1e-9) or not res.feasible[j]
-    # the same setup: ratio, rho and the winding at the temperature the move in T_s was solved at
-    t_w = thermal.T_REF + (r_m / float(cat.motors.terminal_resistance[res.motor_index[j]]) - 1.0) / thermal.ALPHA_CU
-    fixed = dataclasses.replace(
-        move, move_time=t_min, ratio_min=g, ratio_max=g, series_resistance="rho", series_value=float(res.rho[j]),
-        winding_temperature=t_w,
-    )
-    again = evaluate(fixed, cat)
-    u = float(again.voltage[j])
-    fast = simulate(u, r_tot, r_m, k_e, k_t, inertia, g, move.distance)
+    mi = int(res.motor_index[j])
+    r_25 = float(cat.motors.terminal_resistance[mi])
+    t_w = thermal.T_REF + (r_m / r_25 - 1.0) / thermal.ALPHA_CU  # from the move in T_s's winding
+    r_e = r_tot - r_m  # the series resistor's ohms
+    warm = move.dwell is not None and move.winding_temperature is None
+    rth = float(cat.motors.thermal_resistance_winding_housing[mi]) + float(
+        cat.motors.thermal_resistance_housing_ambient[mi])
+    for _ in range(40 if warm else 1):
+        r_w = r_25 * (1.0 + thermal.ALPHA_CU * (t_w - thermal.T_REF))
+        fixed = dataclasses.replace(
+            move, move_time=t_min, ratio_min=g, ratio_max=g, series_resistance="rho", series_value=r_e / r_w,
+            winding_temperature=t_w,
+        )
+        again = evaluate(fixed, cat)
+        u = float(again.voltage[j])
+        fast = simulate(u, r_w + r_e, r_w, k_e, k_t, inertia, g, move.distance)
+        if not warm:
+            break
+        t_heat = min(move.ambient + fast.motor_energy / (t_min + move.dwell) * rth,
+                     float(cat.motors.max_winding_temperature[mi]))  # fmt: skip
+        if abs(t_heat - t_w) < 1e-7:
+            break
+        t_w = t_heat
+    else:
+        raise AssertionError(f"the ODE's winding temperature did not settle: {t_w} K, {t_heat} K")
     assert fast.stop_time == pytest.approx(t_min, rel=RTOL)
     duty = 1.0 if move.dwell is None else t_min / (t_min + move.dwell)
     p_move = fast.motor_energy / t_min
-    mi = int(res.motor_index[j])
     tau_w = float(cat.motors.thermal_time_constant_winding[mi])
     r_wh = float(cat.motors.thermal_resistance_winding_housing[mi])
     r_ha = float(cat.motors.thermal_resistance_housing_ambient[mi])
@@ -172,17 +189,18 @@ def check_min_move_time(res: EngineResult, j: int, move: MoveSpec, cat, motor: t
         if move.dwell is None
         else p_move * (1 - duty) * r_wh * -math.expm1(-t_min / tau_w) + p_move * duty * (r_wh + r_ha)
     )
-    v_nominal = (1.0 + float(res.rho[j])) * float(cat.motors.nominal_voltage[mi])
-    usage = [
-        u / float(res.voltage_limit[j]),
-        fast.peak_current / float(res.current_limit[j]),
-        fast.peak_speed / float(res.speed_limit[j]),
-        g * k_t * fast.peak_current * (move.load_inertia / g**2) / inertia / float(res.torque_limit[j]),
-        p_move * duty / float(res.dissipation_limit[j]),
-        winding_rise / float(res.winding_rise_limit[j]) if math.isfinite(res.winding_rise_limit[j]) else 0.0,
-        u / v_nominal if not math.isfinite(res.winding_rise_limit[j]) else 0.0,  # the overdrive rule
+    v_nominal = (1.0 + float(again.rho[j])) * float(cat.motors.nominal_voltage[mi])
+    usage = [  # (the limits at that winding: the dissipation's is I_cont^2 R)
+        u / float(again.voltage_limit[j]),
+        fast.peak_current / float(again.current_limit[j]),
+        fast.peak_speed / float(again.speed_limit[j]),
+        g * k_t * fast.peak_current * (move.load_inertia / g**2) / inertia / float(again.torque_limit[j]),
+        p_move * duty / float(again.dissipation_limit[j]),
+        winding_rise / float(again.winding_rise_limit[j]) if math.isfinite(again.winding_rise_limit[j]) else 0.0,
+        u / v_nominal if not math.isfinite(again.winding_rise_limit[j]) else 0.0,  # the overdrive rule
     ]
-    assert max(usage) == pytest.approx(1.0, rel=RTOL), usage
+    # (with a dwell the engine's fixed point stops within 0.01 K: its shortest move within about 1e-5)
+    assert max(usage) == pytest.approx(1.0, rel=1e-4 if warm else RTOL), usage
 
 
 PAIRS = (

@@ -109,7 +109,9 @@ def test_time_objective_ratio_on_the_loaded_engine_beats_a_scan(case: str) -> No
 
 def test_longest_distance_inverts_the_shortest_time() -> None:
     """other_moves: the longest distance in each candidate's shortest time over a distance is that distance,
-    and the shortest time over the longest distance in a time is that time."""
+    and the shortest time over the longest distance in a time is that time.  (``PICK`` has a dwell: each move at
+    its own cycle's winding temperature, both fixed points to 0.01 K: 8e-8 apart at most here; 1e-8 at a fixed
+    winding.)"""
     from motorsel.core.engine import other_moves
 
     cat = make_catalog(MAXON_ROWS)
@@ -119,6 +121,11 @@ def test_longest_distance_inverts_the_shortest_time() -> None:
     ok = (res.reasons & BAD_DATA) == 0
     for col, dist in enumerate(dists):
         _, _, d = other_moves(move, cat, [], [float(x) for x in t[ok, col][:1]])
+        assert d[ok][0, 0] == pytest.approx(dist, rel=1e-6)
+    fixed = dataclasses.replace(move, winding_temperature=353.15)
+    _, t, _ = other_moves(fixed, cat, dists, [])
+    for col, dist in enumerate(dists):
+        _, _, d = other_moves(fixed, cat, [], [float(x) for x in t[ok, col][:1]])
         assert d[ok][0, 0] == pytest.approx(dist, rel=1e-8)
     res2, _, d2 = other_moves(move, cat, [], [0.06])
     # at the move's own time: the longest distance is >= the move's for feasible candidates, < for the rest

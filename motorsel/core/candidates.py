@@ -12,6 +12,7 @@ Pure: numpy and :mod:`motorsel.core` only; SI.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,6 +66,20 @@ class Built:
 
 def _positive(x: FloatArray) -> np.ndarray:
     return np.isfinite(x) & (x > 0.0)
+
+
+def rescaled(built: Built, scale: FloatArray, move: MoveSpec) -> Built:
+    """``built`` (made by :func:`build` at some resistance factors) with every winding's resistance ``scale``
+    times its own, as :func:`build` at the factors times ``scale`` makes them: ``R`` and the continuous limit
+    on the dissipation ``I_cont^2 R`` grow by ``scale``, the stall torque ``k_t V_n / R`` falls by it, an
+    absolute series resistance keeps its ohms (``rho = R_e / R``); which candidates are solved with the
+    inductance stays as ``built`` has it (the selection is made once, for the move)."""
+    p = built.params
+    s = np.asarray(scale, dtype=np.float64)
+    rho_in = p.rho_input / s if move.series_resistance == "ohm" else p.rho_input
+    params = dataclasses.replace(p, resistance=p.resistance * s, stall_torque=p.stall_torque / s,
+                                 dissipation_limit=p.dissipation_limit * s, rho_input=rho_in)  # fmt: skip
+    return dataclasses.replace(built, params=params)
 
 
 def build(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None = None,

@@ -120,7 +120,7 @@ from typing import TypeVar
 import numpy as np
 from numpy.typing import ArrayLike
 
-from motorsel.core import ratings, thermal
+from motorsel.core import ratings, thermal, warm_time
 from motorsel.core.candidates import build
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.core.engine_kernel import evaluate_catalog
@@ -247,11 +247,7 @@ def _warm(move: MoveSpec, catalog: CatalogArrays,
         res = _solve(move, catalog, None, series_ratio=series_ratio)
         return dataclasses.replace(res, ratings=_ratings(move, catalog, res, None)), None
     built = build(move, catalog)
-    mi = built.motor_index
-    r25 = _motor_column(catalog, mi, "terminal_resistance")
-    t_max = _motor_column(catalog, mi, "max_winding_temperature")
-    rth = _motor_column(catalog, mi, "thermal_resistance_winding_housing")
-    rth = rth + _motor_column(catalog, mi, "thermal_resistance_housing_ambient")
+    r25, rth, t_max = _thermal_columns(catalog, built.motor_index)
     # from the hottest winding: a candidate whose cycle is at least that hot (most of those that fail on heat)
     # is done at once (the clipped map's fixed point is unique: the currents depend little on R)
     f = ratings.hottest_factor(rth, t_max)
@@ -271,13 +267,7 @@ def _warm(move: MoveSpec, catalog: CatalogArrays,
         if act.size == 0:
             break
         fa, ga = f[act], g[act]
-        nxt = ga
-        if step:  # Wegstein: the fixed point of the secant through the last two steps
-            df = fa - f_old[act]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                q = (ga - g_old[act]) / df
-            q = np.where(np.isfinite(q) & (np.abs(df) > 1e-12), np.clip(q, -1.0, 0.75), 0.0)
-            nxt = fa + (ga - fa) / (1.0 - q)
+        nxt = ratings.wegstein(fa, ga, f_old[act] if step else None, g_old[act] if step else None)
         f_old[act], g_old[act] = fa, ga
         f[act] = nxt
         ex: dict[str, np.ndarray] | None = None if extras is None else {}
@@ -300,7 +290,7 @@ def _warm(move: MoveSpec, catalog: CatalogArrays,
     if merge and extras is not None:  # the paper's: every candidate as last solved, its shortest move added
         from motorsel.core.engine_kernel import with_min_move_time
 
-        res = with_min_move_time(move, catalog, f, res, extras, series_ratio)
+        res = with_min_move_time(move, catalog, f, res, extras, series_ratio, inductance_too=False)
     elif merge:  # every candidate as last solved, at its final factor; the shortest move of the feasible ones
         fe = np.flatnonzero(res.feasible)
         # each at the factor of its last light pass: the free gears' ratios of that pass, not searched again
@@ -311,6 +301,8 @@ def _warm(move: MoveSpec, catalog: CatalogArrays,
         res = dataclasses.replace(res, order=fe[top.order], fit=refit(built, res))  # (fit: the motor's free gear)
     else:
         res = _solve(move, catalog, f, time_ratio=fast, free_ratios=last if axis else None, series_ratio=series_ratio)
+    # the shortest move at its own cycle's winding temperature (solved above at the T_s cycle's)
+    res = warm_time.refine(as_axis(move) if axis else move, catalog, f, res, r25, rth, t_max, series_ratio)
     return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
 
 
@@ -349,6 +341,14 @@ def resistance_factor(res: EngineResult, catalog: CatalogArrays) -> FloatArray:
     r_w = res.ratings.winding_resistance if res.ratings is not None else np.zeros(len(res))
     ok = (r_w > 0.0) & np.isfinite(r25) & (r25 > 0.0)
     return np.where(ok, r_w / np.where(ok, r25, 1.0), 1.0)
+
+
+def _thermal_columns(catalog: CatalogArrays, motor_index: np.ndarray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Per candidate: its motor's ``R_25``, ``R_th,wh + R_th,ha`` and max winding temperature (the warm winding's)."""
+    rth = _motor_column(catalog, motor_index, "thermal_resistance_winding_housing")
+    rth = rth + _motor_column(catalog, motor_index, "thermal_resistance_housing_ambient")
+    return (_motor_column(catalog, motor_index, "terminal_resistance"), rth,
+            _motor_column(catalog, motor_index, "max_winding_temperature"))  # fmt: skip
 
 
 def _motor_column(catalog: CatalogArrays, motor_index: np.ndarray, name: str) -> FloatArray:
@@ -409,7 +409,11 @@ def other_moves(
         The longest distance [rad] covered in each time within every limit of ``move``.
     """
     res, factor = _warm(move, catalog)
-    _, t_out, d_out = _other_moves(move, catalog, np.atleast_1d(distances), np.atleast_1d(times), factor)
+    d, t = np.atleast_1d(distances), np.atleast_1d(times)
+    at_f, t_out, d_out = _other_moves(move, catalog, d, t, factor)
+    if factor is not None and move.winding_temperature is None:  # each move at its own cycle's winding
+        cols = _thermal_columns(catalog, res.motor_index)
+        t_out, d_out = warm_time.other_moves(move, catalog, factor, at_f, d, t, t_out, d_out, *cols)
     return res, t_out, d_out
 
 

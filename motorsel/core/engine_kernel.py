@@ -260,11 +260,12 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays, resistance_factor: 
 
 
 def with_min_move_time(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None,
-                       res: EngineResult, extras: dict[str, np.ndarray],
-                       series_ratio: FloatArray | None = None) -> EngineResult:  # fmt: skip
+                       res: EngineResult, extras: dict[str, np.ndarray], series_ratio: FloatArray | None = None,
+                       inductance_too: bool = True) -> EngineResult:  # fmt: skip
     """``res`` (light evaluations of every candidate, each at its own ``resistance_factor``, with their ``extras``)
     with ``min_move_time`` and ``order`` as the full evaluation at those factors gives them: the same numbers
-    (each candidate's depend on its own data alone), without solving every move again."""
+    (each candidate's depend on its own data alone), without solving every move again.  Not ``inductance_too``:
+    the paper's shortest moves alone (:mod:`motorsel.core.warm_time` solves them with the inductance)."""
     built = build(move, catalog, resistance_factor, series_ratio=series_ratio)
     params, valid = built.params, built.valid
     eval_params = params
@@ -275,13 +276,14 @@ def with_min_move_time(move: MoveSpec, catalog: CatalogArrays, resistance_factor
         eval_params = dataclasses.replace(params, ratio=ratio, free=np.zeros(len(params), dtype=bool))
     ok = np.flatnonzero(valid)
     l_solved = np.asarray(extras["inductance_solved"], dtype=bool)
-    min_time = _min_times(move, eval_params, ok, res.eta, extras["ome"], res.gear_ratio, res.rho, l_solved)
+    min_time = min_times(move, eval_params, ok, res.eta, extras["ome"], res.gear_ratio, res.rho,
+                         l_solved & inductance_too)  # fmt: skip
     order = _order(move, built.rated_power, res.input_power_peak, res.motor_dissipation_avg, min_time, built.mass,
                    built.price, res.margin, res.feasible)  # fmt: skip
     return dataclasses.replace(res, min_move_time=min_time, order=order.astype(np.int64))
 
 
-def _min_times(move: MoveSpec, c: Candidates, ok: np.ndarray, eta: FloatArray, ome: FloatArray, ratio: FloatArray,
+def min_times(move: MoveSpec, c: Candidates, ok: np.ndarray, eta: FloatArray, ome: FloatArray, ratio: FloatArray,
                rho: FloatArray, l_solved: np.ndarray) -> FloatArray:  # fmt: skip
     """The shortest move within every limit of the candidates ``ok`` at their ``ratio`` and ``rho`` (0 elsewhere);
     with the winding inductance where it was solved with it (``l_solved``)."""
@@ -408,7 +410,7 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
     if extras is not None:
         extras.update(ome=ome, inductance_solved=l_solved)
     ok = np.flatnonzero(valid) if not light else np.zeros(0, dtype=np.int64)
-    min_time = _min_times(move, eval_params, ok, out["eta"], ome, out["gear_ratio"], out["rho"], l_solved)
+    min_time = min_times(move, eval_params, ok, out["eta"], ome, out["gear_ratio"], out["rho"], l_solved)
     unchecked = np.where(l_solved, unchecked & np.uint32(~INDUCTANCE_NEGLECTED & 0xFFFFFFFF), unchecked)
     # where the move with L could not be solved (inductive.UNDERDAMPED and the like) the paper's move stands: say so
     unchecked |= np.where((params.inductance > 0.0) & ~l_solved, np.uint32(INDUCTANCE_NEGLECTED), np.uint32(0))

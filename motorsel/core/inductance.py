@@ -207,22 +207,24 @@ def _search(c: Candidates, ratio0: FloatArray, move: MoveSpec, score) -> FloatAr
 
 
 def _log_usage(c: Candidates, ratio: FloatArray, rho: FloatArray, t: FloatArray, distance: FloatArray,
-               move: MoveSpec) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
+               move: MoveSpec) -> tuple[FloatArray, np.ndarray, FloatArray]:  # fmt: skip
     """``ln`` of the largest value/limit ratio of the move in ``t`` with the inductance (``<= 0``: within every
-    limit), and whether it was solved."""
+    limit), whether it was solved, and its average motor dissipation (over the cycle with a dwell)."""
     op, ok = operating_point(c, ratio, rho, t, distance, move)
     _, margin = check(c, op, rho, move)
     with np.errstate(divide="ignore", invalid="ignore"):
         f = np.log(np.maximum(1.0 - margin, 1e-300))
     # the overdrive rule (k <= 1 on an unchecked winding) is a limit on k too
     od = np.where(np.isfinite(c.winding_limit), -np.inf, np.log(np.maximum(op["voltage_fraction"], 1e-300)))
-    return np.maximum(f, od), ok
+    return np.maximum(f, od), ok, op["motor_dissipation_avg"]
 
 
 def shortest_time(c: Candidates, ratio: FloatArray, rho: FloatArray, distance: FloatArray | float, move: MoveSpec,
-                  guess: FloatArray) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
+                  guess: FloatArray, heat: FloatArray | None = None) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
     """The shortest move [s] over ``distance`` within every limit of ``move``, with the inductance, at the fixed
-    ``ratio`` and ``rho``; and whether it was solved (elsewhere 0).
+    ``ratio`` and ``rho``; and whether it was solved (elsewhere 0).  ``heat`` (an array of ``len(c)``, if given):
+    filled with that move's average motor dissipation [W] where it was solved (the warm winding's iteration,
+    :mod:`motorsel.core.warm_time`).
 
     Each limit's value falls as the move gets slower (as in :mod:`motorsel.core.shortest`; tested on a grid of
     times), so the answer is the root of ``f``, the largest ``ln(value / limit)``, in ``ln T``.  From ``guess``
@@ -236,9 +238,11 @@ def shortest_time(c: Candidates, ratio: FloatArray, rho: FloatArray, distance: F
     good = np.isfinite(guess) & (guess > 0.0)
     x0 = np.log(np.where(good, guess, 1.0))
     t0 = np.exp(x0)
-    f0, ok = _log_usage(c, ratio, rho, t0, dist, move)
+    f0, ok, h0 = _log_usage(c, ratio, rho, t0, dist, move)
     good &= ok
     out = np.where(good & (np.abs(f0) <= _F_TOL), t0, 0.0)
+    if heat is not None:
+        heat[:] = h0
     act = np.flatnonzero(good & (np.abs(f0) > _F_TOL))
     if act.size == 0:
         return out, good
@@ -248,10 +252,12 @@ def shortest_time(c: Candidates, ratio: FloatArray, rho: FloatArray, distance: F
     xa, fa = x0[act], f0[act]
     xb = xa - np.clip(fa / np.where(slope < 0.0, slope, -1.0), -0.7, 0.7)
     live = np.arange(act.size)
-    fb, okb = _log_usage(c.take(act), ratio[act], rho[act], np.exp(xb), dist[act], move)
+    fb, okb, hb = _log_usage(c.take(act), ratio[act], rho[act], np.exp(xb), dist[act], move)
     for _ in range(_SECANT):
         done = okb & (np.abs(fb) <= _F_TOL)
         out[act[live[done]]] = np.exp(xb[done])
+        if heat is not None:
+            heat[act[live[done]]] = hb[done]
         keep = ~done & okb & np.isfinite(fb)
         live, xa, fa, xb, fb = live[keep], xa[keep], fa[keep], xb[keep], fb[keep]
         if live.size == 0:
@@ -261,33 +267,36 @@ def shortest_time(c: Candidates, ratio: FloatArray, rho: FloatArray, distance: F
         xn = np.where(np.isfinite(xn) & (np.abs(xn - xb) <= 0.7), xn, xb - np.sign(fb) * 0.05)
         xa, fa = xb, fb
         idx = act[live]
-        fb, okb = _log_usage(c.take(idx), ratio[idx], rho[idx], np.exp(xn), dist[idx], move)
+        fb, okb, hb = _log_usage(c.take(idx), ratio[idx], rho[idx], np.exp(xn), dist[idx], move)
         xb = xn
     rest = act[out[act] == 0.0]  # not converged, or the usage could not be evaluated on the way
     if rest.size:
-        t_r, ok_r = _bracketed(c.take(rest), ratio[rest], rho[rest], dist[rest], x0[rest], f0[rest], move)
+        t_r, ok_r, h_r = _bracketed(c.take(rest), ratio[rest], rho[rest], dist[rest], x0[rest], f0[rest], h0[rest],
+                                    move)  # fmt: skip
         out[rest] = t_r
+        if heat is not None:
+            heat[rest] = h_r
         good[rest] &= ok_r
     good &= out > 0.0
     return out, good
 
 
 def _bracketed(sub: Candidates, g: FloatArray, r: FloatArray, d: FloatArray, x0: FloatArray, f0: FloatArray,
-               move: MoveSpec) -> tuple[FloatArray, np.ndarray]:  # fmt: skip
-    """:func:`shortest_time`'s safe route from ``(ln T0, f(T0))``: steps that double to a bracket, then Illinois.
-    ``(T, solved)``."""
+               h0: FloatArray, move: MoveSpec) -> tuple[FloatArray, np.ndarray, FloatArray]:  # fmt: skip
+    """:func:`shortest_time`'s safe route from ``(ln T0, f(T0))`` (``h0``: the dissipation there): steps that
+    double to a bracket, then Illinois.  ``(T, solved, dissipation)``."""
     act = np.arange(len(sub))
     c = sub
     up = f0 > 0.0  # too fast: the root lies above the guess
     step = np.maximum(2.0 * c.inductance / (c.resistance * np.exp(x0)), 1e-3)
-    x_in, f_in = x0.copy(), f0.copy()  # the end on the guess's side
-    x_out, f_out = x_in.copy(), f_in.copy()  # the far end, moved out until the sign changes
+    x_in, f_in, h_in = x0.copy(), f0.copy(), h0.copy()  # the end on the guess's side
+    x_out, f_out, h_out = x_in.copy(), f_in.copy(), h_in.copy()  # the far end, moved out until the sign changes
     ok_a = np.ones(act.size, dtype=bool)
     for _ in range(_TIME_ITER):
         i = np.flatnonzero(ok_a & ((f_out > 0.0) == up))
         if i.size == 0:
             break
-        x_in[i], f_in[i] = x_out[i], f_out[i]
+        x_in[i], f_in[i], h_in[i] = x_out[i], f_out[i], h_out[i]
         x_out[i] = x_out[i] + np.where(up[i], step[i], -step[i])
         step[i] *= 2.0
         beyond = np.abs(x_out[i] - x0[i]) > _SPAN  # nothing within e^60 of the guess: not solved
@@ -295,11 +304,12 @@ def _bracketed(sub: Candidates, g: FloatArray, r: FloatArray, d: FloatArray, x0:
         i = i[~beyond]
         if i.size == 0:
             continue
-        f_out[i], oki = _log_usage(sub.take(i), g[i], r[i], np.exp(x_out[i]), d[i], move)
+        f_out[i], oki, h_out[i] = _log_usage(sub.take(i), g[i], r[i], np.exp(x_out[i]), d[i], move)
         ok_a[i] &= oki
     ok_a &= (f_out > 0.0) != up
     x_lo, fl = np.where(up, x_in, x_out), np.where(up, f_in, f_out)  # infeasible end (f > 0)
     x_hi, fh = np.where(up, x_out, x_in), np.where(up, f_out, f_in)  # feasible end (f <= 0)
+    h_hi = np.where(up, h_out, h_in)
     side = np.zeros(act.size, dtype=np.int64)
     fin = ~ok_a | (fh >= -1e-10)
     for _ in range(_TIME_ITER):  # Illinois: keeps the feasible end x_hi
@@ -308,15 +318,16 @@ def _bracketed(sub: Candidates, g: FloatArray, r: FloatArray, d: FloatArray, x0:
             break
         xm = (x_lo[i] * fh[i] - x_hi[i] * fl[i]) / (fh[i] - fl[i])
         xm = np.where(np.isfinite(xm) & (xm > x_lo[i]) & (xm < x_hi[i]), xm, 0.5 * (x_lo[i] + x_hi[i]))
-        fm, oki = _log_usage(sub.take(i), g[i], r[i], np.exp(xm), d[i], move)
+        fm, oki, hm = _log_usage(sub.take(i), g[i], r[i], np.exp(xm), d[i], move)
         ok_a[i] &= oki
         feas = fm <= 0.0
         x_hi[i], x_lo[i] = np.where(feas, xm, x_hi[i]), np.where(feas, x_lo[i], xm)
+        h_hi[i] = np.where(feas, hm, h_hi[i])
         fh[i] = np.where(feas, fm, np.where(side[i] == -1, 0.5 * fh[i], fh[i]))
         fl[i] = np.where(feas, np.where(side[i] == 1, 0.5 * fl[i], fl[i]), fm)
         side[i] = np.where(feas, 1, -1)
         fin[i] |= ~oki | (feas & (fm >= -1e-10)) | (x_hi[i] - x_lo[i] <= 1e-12)
-    return np.where(ok_a, np.exp(np.where(ok_a, x_hi, 0.0)), 0.0), ok_a
+    return np.where(ok_a, np.exp(np.where(ok_a, x_hi, 0.0)), 0.0), ok_a, h_hi
 
 
 __all__ = ["RATIO_SHARE", "SOLVE_SHARE", "free_ratio", "operating_point", "ratio_selected", "selected", "shortest_time",

@@ -143,6 +143,24 @@ def hottest_factor(rth_total: FloatArray, max_temperature: FloatArray) -> FloatA
     return np.where(np.isfinite(rth) & (rth > 0.0), thermal.resistance_at(1.0, top), 1.0)
 
 
+def secant_slope(f: FloatArray, g: FloatArray, f_old: FloatArray, g_old: FloatArray) -> FloatArray:
+    """The slope of the warm iteration's map through its last two passes (``f``: the factor a pass was solved at,
+    ``g``: the one its heat gives), clipped to ``[-1, 0.75]`` (0 where it is not defined): Wegstein's step is
+    ``f + (g - f) / (1 - slope)``, the fixed point of that secant."""
+    df = f - f_old
+    with np.errstate(divide="ignore", invalid="ignore"):
+        q = (g - g_old) / df
+    return np.where(np.isfinite(q) & (np.abs(df) > 1e-12), np.clip(q, -1.0, 0.75), 0.0)
+
+
+def wegstein(f: FloatArray, g: FloatArray, f_old: FloatArray | None, g_old: FloatArray | None) -> FloatArray:
+    """The warm iteration's next resistance factor: ``g`` at the first pass (``f_old`` None), then Wegstein's step
+    (:func:`secant_slope`)."""
+    if f_old is None or g_old is None:
+        return g
+    return f + (g - f) / (1.0 - secant_slope(f, g, f_old, g_old))
+
+
 def winding_factor(rt: Ratings, resistance_25: FloatArray, max_temperature: FloatArray,
                    fixed_temperature: float | None = None) -> FloatArray:  # fmt: skip
     """The next winding resistance factor ``R / R_25`` of the warm iteration: ``R(T) / R_25`` at the cycle's
@@ -173,5 +191,7 @@ __all__ = [
     "dissipation_limit",
     "hottest_factor",
     "rate",
+    "secant_slope",
+    "wegstein",
     "winding_factor",
 ]

@@ -1,0 +1,122 @@
+"""The shortest move of a duty cycle at its own cycle's winding temperature (:mod:`motorsel.core.warm_time`).
+
+The reference is not the fixed point's code: for a candidate alone, the engine's evaluation of the move in a trial
+time ``T`` (its warm winding iterated to that cycle's own heat, which ``tests/test_engine_ode.py`` and
+``tests/test_warm_winding.py`` check against an ODE and the copper law) says whether it is feasible; the shortest
+such ``T``, bisected, is the shortest move within every limit at its own winding temperature.  Solved at the ``T_s``
+cycle's winding (before), ``min_move_time`` was 0.06 % to 7.7 % from it on the sample of ``pick_and_place.toml``
+below (a shorter move's cycle is warmer; the iteration's own tolerance, 0.01 K, leaves about 1e-5).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+from engine_helpers import sub_catalog
+from selection_helpers import bundled_catalog, bundled_db_url  # noqa: F401
+
+from motorsel.core.candidates import build, rescaled
+from motorsel.core.catalog_arrays import CatalogArrays
+from motorsel.core.engine import evaluate
+from motorsel.core.spec import COUPLINGS, MoveSpec
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _example(name: str, **changes: object) -> MoveSpec:
+    from motorsel import selection
+    from motorsel.move import parse_move_text
+
+    path = REPO / "data" / "examples" / f"{name}.toml"
+    move = selection.evaluated_spec(parse_move_text(path.read_text(encoding="utf-8"), source=str(path)))
+    return dataclasses.replace(move, **changes)
+
+
+def _in_time(move: MoveSpec, total: float) -> MoveSpec:
+    """``move`` with its time in motion ``total`` [s] (a cycle's moves all scaled alike, as ``min_move_time``)."""
+    if not move.cycle:
+        return dataclasses.replace(move, move_time=total)
+    s = total / sum(m.move_time for m in move.cycle)
+    cyc = tuple(dataclasses.replace(m, move_time=m.move_time * s) for m in move.cycle)
+    return dataclasses.replace(move, move_time=cyc[0].move_time, cycle=cyc)
+
+
+def _bisected(move: MoveSpec, cat: CatalogArrays, res, i: int, guess: float) -> float:  # type: ignore[no-untyped-def]
+    """The shortest time in motion at which candidate ``i`` of ``res`` (a gearhead or direct coupling, whose ratio
+    is the catalogue's) alone is feasible, to 1e-7."""
+    pj = int(res.pair_index[i])
+    sub = sub_catalog(cat, np.array([res.motor_index[i]]), np.array([pj] if pj >= 0 else [], dtype=np.int64))
+    kind = COUPLINGS[int(res.coupling[i])]
+    one = dataclasses.replace(move, kinds=(kind,))
+
+    def feasible(t: float) -> bool:
+        r = evaluate(_in_time(one, t), sub)
+        assert len(r) == 1
+        return bool(r.feasible[0])
+
+    lo, hi = 0.95 * guess, 1.05 * guess
+    assert feasible(hi) and not feasible(lo), "the bracket"
+    while hi / lo - 1.0 > 1e-7:
+        mid = (lo * hi) ** 0.5
+        lo, hi = (lo, mid) if feasible(mid) else (mid, hi)
+    return hi
+
+
+@pytest.mark.parametrize(("example", "changes", "n"), [
+    ("pick_and_place", {}, 4),  # the paper's engine, the move with the winding inductance
+    ("pick_and_place", {"drive_mode": "servo", "current_max": 10.0}, 2),  # the servo drive's move
+    ("vertical_lift", {}, 2),  # a real axis, up and down, holding in the dwell
+    ("cycle_pick_and_place", {}, 2),  # a duty cycle of several moves and rests
+])  # fmt: skip
+def test_the_shortest_move_is_the_bisected_one_at_its_own_cycle_temperature(
+        example: str, changes: dict, n: int, bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    move = _example(example, series_margin=0.0, **changes)
+    res = evaluate(move, bundled_catalog)
+    fixed = np.isin(res.coupling, [COUPLINGS.index("gearhead"), COUPLINGS.index("direct")])
+    cand = np.flatnonzero(res.feasible & fixed & (res.min_move_time > 0.0) & np.isfinite(res.min_move_time))
+    pick = np.random.default_rng(3).choice(cand, n, replace=False)
+    for i in pick:
+        t = float(res.min_move_time[i])
+        ref = _bisected(move, bundled_catalog, res, int(i), t)
+        assert t == pytest.approx(ref, rel=1e-4), (int(i), t, ref)
+
+
+def test_without_a_dwell_or_at_a_fixed_temperature_nothing_is_iterated(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """The iteration is the cycle's: a single move (no dwell) or a fixed ``winding_temperature`` keeps the shortest
+    move of that winding, which the bisection of the same engine gives."""
+    move = _example("pick_and_place", series_margin=0.0, winding_temperature=373.15)
+    res = evaluate(move, bundled_catalog)
+    cand = np.flatnonzero(res.feasible & (res.coupling == COUPLINGS.index("gearhead")))
+    i = int(np.random.default_rng(4).choice(cand))
+    assert float(res.min_move_time[i]) == pytest.approx(
+        _bisected(move, bundled_catalog, res, i, float(res.min_move_time[i])), rel=1e-6)
+
+
+def test_the_time_objective_orders_by_the_iterated_shortest_move(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    res = evaluate(_example("pick_and_place", objective="time"), bundled_catalog)
+    t = res.min_move_time[res.order]
+    assert res.order.size > 100 and np.all(np.diff(t) >= 0.0)
+    assert set(res.order.tolist()) == set(np.flatnonzero(res.feasible).tolist())
+
+
+@pytest.mark.parametrize("series", [("none", 0.0), ("ohm", 2.0), ("rho", 0.5)])
+def test_a_rescaled_winding_is_the_one_built_at_that_resistance(series: tuple[str, float],
+                                                                bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """:func:`motorsel.core.candidates.rescaled` (the iteration's cheap rebuild) against :func:`build` at the
+    scaled factors: every parameter equal, but which candidates are solved with the inductance (kept)."""
+    move = dataclasses.replace(_example("pick_and_place"), series_resistance=series[0], series_value=series[1])
+    n = len(build(move, bundled_catalog).params)
+    rng = np.random.default_rng(6)
+    f = rng.uniform(1.0, 1.5, n)
+    s = rng.uniform(0.9, 1.2, n)
+    sub = rng.choice(n, 4000, replace=False)
+    got = rescaled(build(move, bundled_catalog, f, sub), s[sub], move).params
+    want = build(move, bundled_catalog, f * s, sub).params
+    for field in dataclasses.fields(want):
+        if field.name == "inductance":
+            continue
+        a, b = getattr(got, field.name), getattr(want, field.name)
+        np.testing.assert_allclose(a, b, rtol=1e-14, atol=0.0, err_msg=field.name)
