@@ -120,3 +120,56 @@ def test_a_rescaled_winding_is_the_one_built_at_that_resistance(series: tuple[st
             continue
         a, b = getattr(got, field.name), getattr(want, field.name)
         np.testing.assert_allclose(a, b, rtol=1e-14, atol=0.0, err_msg=field.name)
+
+
+@pytest.mark.parametrize(("example", "changes"), [
+    ("direct_drive_table", {}),  # a strongly underdamped winding (L / R 6.5 ms, T_m 0.9 ms) its solver does not verify
+    ("pick_and_place", {"series_resistance": "auto"}),  # resistors sized to a limit at T_s
+])  # fmt: skip
+def test_a_feasible_candidate_moves_in_T_s_or_faster(example: str, changes: dict,
+                                                     bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """Feasible in ``T_s``: the shortest move is at most ``T_s``.  The direct-drive table's Allied Motion MF0255100
+    (a 0.038 kg m^2 frameless motor) moves in 0.15 s with its inductance; from the paper's shortest move (0.64 s,
+    where the solver does not verify the inductive move and the paper's reversal current 2 U / R breaks the 30 A
+    limit) the search fell back to that paper move: 0.64 s reported for a feasible 0.15 s move (bisected: 0.1417 s)."""
+    move = _example(example, **changes)
+    res = evaluate(move, bundled_catalog)
+    fe = res.feasible
+    assert fe.sum() > 50
+    assert np.all(res.min_move_time[fe] <= move.move_time)
+    if example == "direct_drive_table":
+        i = int(np.flatnonzero(fe & (res.coupling == COUPLINGS.index("direct")) & (bundled_catalog.motors.part_number[
+            res.motor_index] == "MF0255100_300V"))[0])  # fmt: skip
+        assert float(res.min_move_time[i]) == pytest.approx(
+            _bisected(move, bundled_catalog, res, i, float(res.min_move_time[i])), rel=1e-4)
+
+
+def test_explain_keeps_an_absolute_resistor_in_ohms(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """explain's table of other moves and its shortest move at the design distance are rank's with a 2 ohm resistor:
+    the resistor keeps its ohms as the shortest move's winding warms (explain passed it as the ratio rho, whose ohms
+    grew with the winding: 49.8 ms in the table against 49.5 ms in rank and explain's own header)."""
+    from engine_helpers import motor_alone
+
+    from motorsel.explain import Coupling, explain
+    from motorsel.move import parse_move_text
+
+    text = (REPO / "data" / "examples" / "pick_and_place.toml").read_text(encoding="utf-8")
+    text = text.replace('current_max = "10 A"', 'current_max = "10 A"\nseries_resistance = "2 ohm"')
+    request = parse_move_text(text, source="pp_ohm.toml")
+    one = motor_alone(bundled_catalog, "maxon", "ECXZ19L1VF35N1IL1D474B")
+    ex = explain(request, "maxon", "ECXZ19L1VF35N1IL1D474B", one,
+                 coupling=Coupling("gearhead", gearhead_vendor="maxon", gearhead_part_number="GPX19LZKLSL26D0CPLW"))
+    gm = ex.general
+    at = list(gm["factors"]).index(1.0)
+    assert gm["time_within_limits"][at] == pytest.approx(ex.candidate["min_move_time"], rel=1e-9)
+    assert ex.candidate["min_move_time"] == pytest.approx(0.0495, abs=5e-5)
+
+
+def test_other_moves_are_the_paper_engines_only(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """A servo drive's other moves were the voltage drive's paper moves (then, with the warm winding, an internal
+    assertion): refused in words until the loaded engine has them."""
+    from motorsel.core.engine import other_moves
+
+    move = _example("pick_and_place", drive_mode="servo", current_max=10.0)
+    with pytest.raises(ValueError, match="paper's engine only"):
+        other_moves(move, bundled_catalog, [1.0], [0.06])

@@ -25,6 +25,7 @@ from motorsel.core.spec import (
     NO_SERIES_RESISTANCE,
     EngineResult,
     MoveSpec,
+    uses_paper_engine,
 )
 
 BLOCK = 1 << 14
@@ -323,8 +324,9 @@ def other_moves(
     resistance_factor: FloatArray | None = None,
 ) -> tuple[EngineResult, FloatArray, FloatArray]:  # fmt: skip
     """Implementation of :func:`motorsel.core.engine.other_moves`."""
-    if move.axis is not None:
-        raise ValueError("other_moves: not available for a real axis (MoveSpec.axis) yet")
+    if not uses_paper_engine(move):  # (a servo drive's were the voltage drive's paper moves)
+        raise ValueError("other_moves: the paper's engine only, not yet for a real axis, a servo drive or a "
+                         "prescribed profile")  # fmt: skip
     res, c = _evaluate(move, catalog, resistance_factor)
     n = len(res)
     d = np.asarray(distances, dtype=np.float64)

@@ -14,10 +14,9 @@ is then within about 1e-5 of the bisected one, ``tests/test_warm_time.py``).  Th
 closed-form move first (every candidate, cheap), then the move with the winding inductance where the engine
 solved it, from that fixed point and the secant's slope there (the inductive solve is ~20x dearer; most need two).
 
-Kept from the ``T_s`` move: the ratio (also a free gear's, whose fastest ratio under the ``"time"`` objective is
-the one at the ``T_s`` cycle's winding: the shortest move is flat in the ratio there) and the series resistor
-(its ohms: ``rho = R_e / R`` at the new resistance; a ``"rho"`` ratio keeps its ratio).  Each candidate's numbers
-depend on its own data alone (the iteration is elementwise).
+Kept from the ``T_s`` move: the ratio and the series resistor (its ohms: ``rho = R_e / R`` at the new resistance;
+a ``"rho"`` ratio keeps its ratio).  Each candidate's numbers depend on its own data alone (the iteration is
+elementwise).
 
 Pure: numpy and :mod:`motorsel.core` only; SI.
 """
@@ -36,6 +35,8 @@ from motorsel.core.limits import Candidates, operating_point
 from motorsel.core.numerics import FloatArray
 from motorsel.core.shortest import longest_distance, shortest_time
 from motorsel.core.spec import BAD_DATA, INDUCTANCE_NEGLECTED, EngineResult, MoveSpec, uses_paper_engine
+
+_AT_TS = 1e-4  # a feasible candidate's shortest move up to this much above T_s is T_s (the tolerance's, 3e-5)
 
 ITER = 12
 """Passes of the fixed point at most (Wegstein's; 3 to 7 on the bundled examples with either drive, most candidates
@@ -83,6 +84,10 @@ def refine(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray, res: Engi
         _fixed_point(f, t, g, every, lambda pos, fk, tk: _with_factor(axis, factor_of, pos, fk, tk), slope)
     out = t_s.copy()
     out[idx] = t * scale
+    # a candidate feasible in T_s moves in T_s: its shortest move a hair above it (a resistor sized to a limit, the
+    # fixed point's tolerance: 338 of pick_and_place's with "auto", 2.5e-5 at most) is T_s
+    total = move.move_time * scale
+    out = np.where(res.feasible & (out > total) & (out <= total * (1.0 + _AT_TS)), total, out)
     order = res.order
     if move.objective == "time":  # (ties: the larger margin to 12 digits, then the index, as the engines)
         cand = np.flatnonzero(res.feasible)
@@ -229,8 +234,17 @@ def _paper(move: MoveSpec, built: Built, res: EngineResult, idx: np.ndarray, f0:
         return t, np.where(ok, op["motor_dissipation_avg"], np.nan)
 
     def with_l(pos: np.ndarray, f: FloatArray, t: FloatArray) -> tuple[FloatArray, FloatArray]:
+        c, r = cands(pos, f), rho_at(f, pos)
         diss = np.full(pos.size, np.nan)
-        t_l, ok = inductance.shortest_time(cands(pos, f), ratio[pos], rho_at(f, pos), move.distance, move, t, diss)
+        t_l, ok = inductance.shortest_time(c, ratio[pos], r, move.distance, move, t, diss)
+        again = np.flatnonzero(~ok)
+        if again.size:  # from T_s, where the move with L was solved: the guess's move with L may not be (a
+            # strongly underdamped winding the solver does not verify, whose paper move fails where its move with L
+            # does not: its shortest move was the paper's, 0.64 s for a feasible 0.15 s move)
+            d_a = np.full(again.size, np.nan)
+            t_a, ok_a = inductance.shortest_time(c.take(again), ratio[pos][again], r[again], move.distance, move,
+                                                 np.full(again.size, move.move_time), d_a)  # fmt: skip
+            t_l[again], ok[again], diss[again] = t_a, ok_a, d_a
         return np.where(ok, t_l, np.nan), np.where(ok, diss, np.nan)
 
     return paper, with_l, l_solved

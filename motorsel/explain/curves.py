@@ -219,7 +219,7 @@ def ratio_sweep(
     t_ms = t_m * (1.0 + rho)
     k_max = spec.voltage_max / ((1.0 + rho) * vn) if spec.voltage_max is not None else 1.0
     match = math.sqrt(il / i_rot)
-    fixed = dataclasses.replace(spec, include_flagged=True, series_resistance="rho", series_value=float(rho))
+    fixed = dataclasses.replace(rank_resistor(spec, cand), include_flagged=True)
     motor_only = CatalogArrays(motors=_subset(arrays.motors, np.arange(len(arrays.motors)) == mi),
                                pairs=_subset(arrays.pairs, np.zeros(len(arrays.pairs), dtype=bool)))  # fmt: skip
     lo = max(min(0.01 * match, 0.5), eng.VALID_RANGES["ratio"][0])
@@ -243,8 +243,8 @@ def ratio_sweep(
             ),
         )
         gs = dataclasses.replace(spec, kinds=("gearhead",), include_flagged=True)
-        if spec.series_resistance == "auto":
-            gs = dataclasses.replace(gs, series_resistance="rho", series_value=rho)
+        if spec.series_resistance == "auto":  # (the candidate's resistor on every gearhead)
+            gs = rank_resistor(gs, cand)
         r = eng.evaluate(gs, sub)
         points = {
             "ratio": r.gear_ratio,
@@ -276,6 +276,17 @@ def _first_reason(mask: int) -> str:
         if mask & bit:
             return eng.REASON_TEXT[bit]
     return ""
+
+
+def rank_resistor(spec: eng.MoveSpec, cand: dict) -> eng.MoveSpec:
+    """``spec`` with the candidate's series resistor fixed as rank solved it: a ratio ``rho`` stays a ratio, ohms
+    (given, or sized by ``"auto"``) stay ohms as the winding warms (with a dwell, the shortest move's winding is at
+    its own cycle's temperature, :mod:`motorsel.core.warm_time`)."""
+    if spec.series_resistance == "ohm":
+        return spec
+    if spec.series_resistance == "auto" and float(cand["rho"]) > 0.0:
+        return dataclasses.replace(spec, series_resistance="ohm", series_value=float(cand["series_resistance"]))
+    return dataclasses.replace(spec, series_resistance="rho", series_value=float(cand["rho"]))
 
 
 def _ideal_gear_times(spec: eng.MoveSpec, motor_only: CatalogArrays, ratios: F) -> F:

@@ -13,6 +13,7 @@ from motorsel.core import engine as eng
 from motorsel.core import optimum, theory
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.core.moves import inductive
+from motorsel.explain.curves import rank_resistor
 from motorsel.explain.datasheet import _OBJ_PSI, _one_candidate
 from motorsel.move import MoveRequest
 from motorsel.selection import RankResult, apply_filter
@@ -106,7 +107,7 @@ def general_moves(
     f = np.asarray(factors, dtype=np.float64)
     dists = f * spec.distance
     times = f * spec.move_time
-    fixed = dataclasses.replace(spec, series_resistance="rho", series_value=float(rho))
+    fixed = rank_resistor(spec, cand)
     if cand["coupling"] == "gear":  # (the ratio back from eta may miss the range's end by an ulp)
         lo, hi = eng.VALID_RANGES["ratio"][:2]
         g = min(max(float(g_ratio), lo, spec.ratio_min), hi, spec.ratio_max)
