@@ -211,7 +211,7 @@ def _fixed_point(f: FloatArray, t: FloatArray, g: FloatArray, sel: np.ndarray,
 
 
 def _paper(move: MoveSpec, built: Built, res: EngineResult, idx: np.ndarray, f0: FloatArray,
-           rho_at: Callable[[FloatArray, np.ndarray], FloatArray]) -> tuple[Step, Step, np.ndarray]:
+           rho_at: Callable[[FloatArray, np.ndarray], FloatArray]) -> tuple[Step, Step, np.ndarray]:  # fmt: skip
     """The paper engine's :data:`Step` of the candidates ``pos`` (positions in ``idx``; ``built`` made at their
     factors ``f0``): the paper's move, the move with the winding inductance, and where ``res`` solved the move
     with it."""
