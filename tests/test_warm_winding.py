@@ -174,3 +174,24 @@ def test_time_objective_on_a_real_axis_converges_to_its_own_heat(example: str,
     free = fe & (res.coupling == COUPLINGS.index("gear"))
     assert fe.sum() >= 50 and free.sum() >= 5
     np.testing.assert_allclose(t_heat[fe], t_solved[fe], rtol=0, atol=0.02)
+
+
+def test_a_steady_mean_beyond_molten_copper_is_a_runaway() -> None:
+    """The copper law's steady mean ``T - T_amb = I^2 R_25 (1 + a (T - T_25)) R_th`` has a pole at ``a I^2 R_25 R_th
+    = 1``: just below it the closed form reads millions of kelvin (2.4e6 K for a rejected ``pick_and_place``
+    candidate beside a 385 K rise).  Above 1085 degC it is a runaway, like the pole's other side; below, the law
+    itself (written out here)."""
+    from motorsel.core import ratings
+
+    r25, rth, amb = 1.0, 10.0, 313.15
+    pole = math.sqrt(1.0 / (ALPHA * r25 * rth))  # [A] the current at the pole
+    currents = np.array([0.5, 3.0, 0.8 * pole, 0.999999 * pole, 1.001 * pole])
+    diss = currents**2 * r25  # (solved at R_25: I_rms = sqrt(P / R_25))
+    n = currents.size
+    rt = ratings.rate(diss, np.full(n, r25), np.ones(n), np.zeros(n), np.full(n, np.nan), np.full(n, rth), amb,
+                      None, None, np.ones(n, dtype=bool))  # fmt: skip
+    g = currents**2 * r25 * rth
+    law = amb + g * (1.0 + ALPHA * (amb - T25)) / (1.0 - ALPHA * g)
+    assert law[3] > 1e6 and law[2] < ratings.RUNAWAY_TEMPERATURE < law[3]  # (the case: millions of kelvin)
+    np.testing.assert_allclose(rt.winding_temperature[:3], law[:3], rtol=1e-12)
+    assert np.all(np.isinf(rt.winding_temperature[3:])) and np.all(rt.resistance_hot[3:] == 0.0)

@@ -41,6 +41,11 @@ UNRATED_MAX_TEMPERATURE = 428.15
 insulation class F, the hottest max winding temperature of any row of the bundled catalogue).  Not a rating:
 such a candidate is checked against its printed 25 degC current ("not checked: ambient derating")."""
 
+RUNAWAY_TEMPERATURE = 1358.15
+"""[K] A steady mean winding temperature above this (copper melts at 1085 degC) is reported as a runaway
+(``inf``): the copper law and the winding are long gone there (near the closed form's pole a rejected
+``pick_and_place`` candidate read 2.4e6 K)."""
+
 WINDING_ITER = 8
 """Most re-solves of the warm winding's iteration (it contracts fast: the currents of a move barely depend on
 the resistance, so 2-4 are usual)."""
@@ -75,8 +80,8 @@ class Ratings:
     ``continuous_torque_utilisation``: ``I_rms / I_cont`` (1 = at the rating; 0 where not known);
     ``peak_torque_utilisation``: the peak current over the drive's ``current_max`` (0 without one);
     ``winding_temperature`` [K]: the steady mean winding temperature of the repeated cycle with the resistance
-    following it (``inf``: thermal runaway, no steady state below the max temperature); ``resistance_hot``
-    [ohm]: the winding resistance there; ``current_limited_time`` [s]: per move at a servo drive's current
+    following it (``inf``: thermal runaway, no steady state, or one above :data:`RUNAWAY_TEMPERATURE`);
+    ``resistance_hot`` [ohm]: the winding resistance there; ``current_limited_time`` [s]: per move at a servo drive's current
     limit (0 for the voltage drive); ``winding_resistance`` [ohm]: the winding resistance the move was solved
     at (``R_25`` cold; after the warm iteration ``resistance_hot`` to its tolerance)."""
 
@@ -116,6 +121,7 @@ def rate(dissipation: FloatArray, resistance_25: FloatArray, torque_constant: Fl
     denom = 1.0 - a * g
     stable = hot & (denom > 0.0)
     rise = np.where(stable, g * base / np.where(stable, denom, 1.0), 0.0)
+    stable &= ambient + rise <= RUNAWAY_TEMPERATURE
     t_w = np.where(stable, ambient + rise, np.where(hot, np.inf, 0.0))
     r_hot = np.where(stable, thermal.resistance_at(r25, np.where(stable, t_w, thermal.T_REF)), 0.0)
     pk = np.zeros(n) if current_max is None else np.where(valid, peak_current / current_max, 0.0)
@@ -183,6 +189,7 @@ def winding_factor(rt: Ratings, resistance_25: FloatArray, max_temperature: Floa
 
 __all__ = [
     "RATED_AMBIENT",
+    "RUNAWAY_TEMPERATURE",
     "UNRATED_MAX_TEMPERATURE",
     "WINDING_ITER",
     "WINDING_XTOL",
