@@ -173,3 +173,46 @@ def test_other_moves_are_the_paper_engines_only(bundled_catalog: CatalogArrays) 
     move = _example("pick_and_place", drive_mode="servo", current_max=10.0)
     with pytest.raises(ValueError, match="paper's engine only"):
         other_moves(move, bundled_catalog, [1.0], [0.06])
+
+
+def test_the_time_objectives_free_gear_is_fastest_at_its_own_winding(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """Under ``--objective time`` a free gear's ratio was the fastest at the winding of the cycle in ``T_s``; at the
+    shortest move's own winding another ratio was faster (60 of 1,034 free gears of ``pick_and_place``, up to
+    4.2 %: FAULHABER 2668W024CR 44.17 ms at 2.70, 42.37 ms at 3.17, bisected by a review session).  Each chosen
+    ratio is now no slower than a ratio 5 % either side of it within the range, each evaluated alone at that fixed
+    ratio."""
+    move = _example("pick_and_place", objective="time", kinds=("gear", "gearhead", "direct"))
+    res = evaluate(move, bundled_catalog)
+    parts = bundled_catalog.motors.part_number[res.motor_index]
+    gear = np.flatnonzero((res.coupling == COUPLINGS.index("gear")) & res.feasible)
+    (k,) = gear[parts[gear] == "2668W024CR"]
+    assert res.min_move_time[k] < 0.0424
+    for i in [k, *np.random.default_rng(7).choice(gear, 3, replace=False)]:
+        g, t = float(res.gear_ratio[i]), float(res.min_move_time[i])
+        one = sub_catalog(bundled_catalog, np.array([res.motor_index[i]]), np.zeros(0, dtype=np.int64))
+        for s in (0.95, 1.05):
+            if not move.ratio_min <= g * s <= move.ratio_max:  # (at the range's end)
+                continue
+            fixed = dataclasses.replace(move, kinds=("gear",), ratio_min=g * s, ratio_max=g * s)
+            other = evaluate(fixed, one)
+            assert other.min_move_time[0] >= t * (1.0 - 1e-9), (int(i), g, s, t, float(other.min_move_time[0]))
+
+
+def test_a_real_axis_free_gear_is_fastest_at_its_own_winding(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """The same on a real axis (``vertical_lift``, up and down, 12 motors that can lift it): each free gear's
+    ratio under ``--objective time`` no slower than 5 % either side of it, each evaluated alone."""
+    move = _example("vertical_lift", objective="time", kinds=("gear",))
+    rated = evaluate(dataclasses.replace(move, objective="rated"), bundled_catalog)  # (motors that can lift it)
+    motors = np.sort(np.random.default_rng(8).choice(rated.motor_index[rated.feasible], 12, replace=False))
+    cat = sub_catalog(bundled_catalog, motors, np.zeros(0, dtype=np.int64))
+    res = evaluate(move, cat)
+    fe = np.flatnonzero(res.feasible)
+    assert fe.size >= 3
+    for i in fe[:3]:
+        g, t = float(res.gear_ratio[i]), float(res.min_move_time[i])
+        one = sub_catalog(cat, np.array([res.motor_index[i]]), np.zeros(0, dtype=np.int64))
+        for s in (0.95, 1.05):
+            if not move.ratio_min <= g * s <= move.ratio_max:
+                continue
+            other = evaluate(dataclasses.replace(move, ratio_min=g * s, ratio_max=g * s), one)
+            assert other.min_move_time[0] >= t * (1.0 - 1e-9), (int(i), g, s, t, float(other.min_move_time[0]))

@@ -229,15 +229,19 @@ def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, su
     return evaluate_catalog(move, catalog, factor, subset, light, time_ratio, extras, series_ratio)
 
 
-def _warm(move: MoveSpec, catalog: CatalogArrays,
-          series_ratio: FloatArray | None = None) -> tuple[EngineResult, FloatArray | None]:  # fmt: skip
+def _warm(move: MoveSpec, catalog: CatalogArrays, series_ratio: FloatArray | None = None,
+          fixed_free: FloatArray | None = None) -> tuple[EngineResult, FloatArray | None]:  # fmt: skip
     """The evaluation at the warm winding and the resistance factor it was solved at (None: cold, ``R_25``).
 
     With a dwell every candidate's move is solved again at ``R(T) / R_25`` of the temperature its own cycle
     reaches (:func:`motorsel.core.ratings.winding_factor`) until no candidate's temperature moves more than
     ``WINDING_XTOL``: a fixed point of temperature -> resistance -> move -> RMS current -> temperature, by
     Wegstein's secant acceleration, each pass on the candidates still moving and without the shortest move
-    (``light``), then once in full.  With a fixed ``winding_temperature``, every candidate at it."""
+    (``light``), then once in full.  With a fixed ``winding_temperature``, every candidate at it.
+
+    Under the ``"time"`` objective with a dwell, the free gears' ratios are then searched again for the shortest
+    move at its own cycle's winding (:func:`motorsel.core.warm_ratio.fastest_ratio`) and, where one moves, the free
+    gears evaluated again at them (``fixed_free``: one ratio per candidate, each free gear's, not searched)."""
     fixed = move.winding_temperature
     if fixed is not None:  # every candidate at that temperature
         factor = np.asarray(thermal.resistance_at(1.0, fixed), dtype=np.float64)
@@ -254,7 +258,13 @@ def _warm(move: MoveSpec, catalog: CatalogArrays,
     axis = not uses_paper_engine(move)
     merge = MERGE_PASSES  # each pass into ``res``
     extras: dict[str, np.ndarray] | None = None if axis or not merge else {}  # (the paper engine's, merged too)
-    res = _solve(move, catalog, f, light=True, extras=extras, series_ratio=series_ratio)
+    def given(sub: np.ndarray | None) -> dict[str, FloatArray]:  # the free gears' ratios given, of ``sub``
+        if fixed_free is None:
+            return {}
+        r = fixed_free if sub is None else fixed_free[sub]
+        return {"free_ratios": r} if axis else {"time_ratio": r}
+
+    res = _solve(move, catalog, f, light=True, extras=extras, series_ratio=series_ratio, **given(None))
     # the paper engine under the "time" objective: the fastest ratios at each candidate's last factor, which the
     # final pass (at the same factors) takes rather than searching again
     fast = res.gear_ratio.copy() if move.objective == "time" and not merge else None
@@ -277,8 +287,9 @@ def _warm(move: MoveSpec, catalog: CatalogArrays,
         if axis and move.objective == "time":
             keep = (np.abs(ga - fa) <= thermal.ALPHA_CU * TIME_RATIO_SETTLED) | (step >= TIME_RATIO_PASSES)
             frozen = np.where(keep, last[act], np.nan)
+        kw = given(act) if fixed_free is not None else {"free_ratios": frozen}
         sub = _solve(move, catalog, f, act, light=True, ratio_start=last[act] if axis else None, extras=ex,
-                     series_ratio=series_ratio, free_ratios=frozen)
+                     series_ratio=series_ratio, **kw)  # fmt: skip
         last[act] = sub.gear_ratio
         g[act] = ratings.winding_factor(_ratings(move, catalog, sub, f[act]), r25[act], t_max[act])
         if merge:
@@ -303,7 +314,39 @@ def _warm(move: MoveSpec, catalog: CatalogArrays,
         res = _solve(move, catalog, f, time_ratio=fast, free_ratios=last if axis else None, series_ratio=series_ratio)
     # the shortest move at its own cycle's winding temperature (solved above at the T_s cycle's)
     res = warm_time.refine(as_axis(move) if axis else move, catalog, f, res, r25, rth, t_max, series_ratio)
+    if fixed_free is None and move.objective == "time" and "gear" in move.kinds:
+        res = _fastest_free(move, catalog, res, f, built, (r25, rth, t_max), series_ratio)
     return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
+
+
+def _fastest_free(move: MoveSpec, catalog: CatalogArrays, res: EngineResult, f: FloatArray, built,  # type: ignore[no-untyped-def]
+                  cols: tuple, series_ratio: FloatArray | None) -> EngineResult:  # fmt: skip
+    """:func:`_warm`'s ``res`` with its free gears at the ratio whose shortest move at its own cycle's winding is
+    shortest, each evaluated again there (``f`` updated in place)."""
+    from motorsel.core import warm_ratio
+
+    axis = not uses_paper_engine(move)
+    code = COUPLINGS.index("gear")
+    t = res.min_move_time
+    gi = np.flatnonzero((res.coupling == code) & np.isfinite(t) & (t > 0.0))
+    if gi.size == 0:
+        return res
+    g_new = warm_ratio.fastest_ratio(as_axis(move) if axis else move, catalog, f, res, gi, *cols, series_ratio)
+    if np.array_equal(g_new, res.gear_ratio[gi]):
+        return res
+    every = np.flatnonzero(res.coupling == code)  # the layout of the free gears alone: every motor's, in order
+    fixed = res.gear_ratio[every].copy()
+    fixed[np.searchsorted(every, gi)] = g_new
+    sr = None if series_ratio is None else np.asarray(series_ratio)[every]
+    again, f_gear = _warm(dataclasses.replace(move, kinds=("gear",)), catalog, sr, fixed_free=fixed)
+    res = _put(res, again, every)
+    f[every] = f_gear
+    res = dataclasses.replace(res, order=warm_time.time_order(res))
+    if axis:
+        from motorsel.core.engine_axis import refit
+
+        res = dataclasses.replace(res, fit=refit(built, res))  # (fit: against the motor's free gear)
+    return res
 
 
 def _put(base: _T, sub: _T, idx: np.ndarray) -> _T:

@@ -81,9 +81,9 @@ class Ratings:
     ``peak_torque_utilisation``: the peak current over the drive's ``current_max`` (0 without one);
     ``winding_temperature`` [K]: the steady mean winding temperature of the repeated cycle with the resistance
     following it (``inf``: thermal runaway, no steady state, or one above :data:`RUNAWAY_TEMPERATURE`);
-    ``resistance_hot`` [ohm]: the winding resistance there; ``current_limited_time`` [s]: per move at a servo drive's current
-    limit (0 for the voltage drive); ``winding_resistance`` [ohm]: the winding resistance the move was solved
-    at (``R_25`` cold; after the warm iteration ``resistance_hot`` to its tolerance)."""
+    ``resistance_hot`` [ohm]: the winding resistance there; ``current_limited_time`` [s]: per move at a servo
+    drive's current limit (0 for the voltage drive); ``winding_resistance`` [ohm]: the winding resistance the move
+    was solved at (``R_25`` cold; after the warm iteration ``resistance_hot`` to its tolerance)."""
 
     rms_current: FloatArray
     rms_torque: FloatArray

@@ -53,6 +53,36 @@ def refine(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray, res: Engi
     idx = np.flatnonzero(np.isfinite(t_s) & (t_s > 0.0))
     if idx.size == 0:
         return res
+    scale = sum(m.move_time for m in move.cycle) / move.move_time if move.cycle else 1.0
+    t = shortest_warm(move, catalog, factor, res, idx, res.gear_ratio[idx], t_s[idx] / scale, r25, rth_total, t_max,
+                      series_ratio)  # fmt: skip
+    out = t_s.copy()
+    out[idx] = t * scale
+    # a candidate feasible in T_s moves in T_s: its shortest move a hair above it (a resistor sized to a limit, the
+    # fixed point's tolerance: 338 of pick_and_place's with "auto", 2.5e-5 at most) is T_s
+    total = move.move_time * scale
+    out = np.where(res.feasible & (out > total) & (out <= total * (1.0 + _AT_TS)), total, out)
+    res = dataclasses.replace(res, min_move_time=out)
+    return dataclasses.replace(res, order=time_order(res)) if move.objective == "time" else res
+
+
+def time_order(res: EngineResult) -> np.ndarray:
+    """The feasible candidates of ``res``, shortest move first (ties: the larger margin to 12 digits, then the
+    index, as the engines order them)."""
+    cand = np.flatnonzero(res.feasible)
+    return cand[np.lexsort((cand, -np.round(res.margin[cand], 12), res.min_move_time[cand]))].astype(np.int64)
+
+
+def shortest_warm(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray, res: EngineResult, idx: np.ndarray,
+                  ratio: FloatArray, t_start: FloatArray | None, r25: FloatArray, rth_total: FloatArray,
+                  t_max: FloatArray, series_ratio: FloatArray | None = None,
+                  inductance_too: bool = True) -> FloatArray:  # fmt: skip
+    """The shortest moves [s] (the first move's time of a cycle) of the candidates ``idx`` of ``res`` at gear
+    ``ratio`` (one each), each at its own cycle's winding temperature, from their ``factor`` and series resistor
+    (its ohms kept).  ``t_start``: their shortest moves at ``factor`` (the paper's, or with ``L`` where the engine
+    solved that; the real axis's), or None: solved here first (at another ratio).  ``inf`` where a real axis cannot
+    make the move in ``T_s`` at ``ratio`` at all.  Not ``inductance_too``: the paper's move alone (a search's
+    first, cheap stage)."""
     f0 = factor[idx]
     rho = res.rho[idx]
     built = build(move, catalog, factor, idx, series_ratio)
@@ -61,38 +91,34 @@ def refine(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray, res: Engi
         return rho[sel] if move.series_resistance == "rho" else rho[sel] * f0[sel] / f
 
     factor_of = _factor_of(move, idx, r25, rth_total, t_max)
-
-    scale = sum(m.move_time for m in move.cycle) / move.move_time if move.cycle else 1.0
-    t = t_s[idx] / scale
     f = f0.copy()
     g = np.zeros(idx.size)
     slope = np.full(idx.size, np.nan)
     every = np.arange(idx.size)
     if uses_paper_engine(move):  # the paper's move first (closed form, every candidate), then the move with L
         # from there where the engine solved it (its shortest move differs by about L / R, its heat a little)
-        paper, with_l, l_solved = _paper(move, built, res, idx, f0, rho_at)
+        paper, with_l, l_solved = _paper(move, built, res, idx, ratio, f0, rho_at)
         # (``res`` may have their moves with L, or not: solved again, the paper's, at the T_s cycle's winding)
-        sel = np.flatnonzero(l_solved)
+        sel = every if t_start is None else np.flatnonzero(l_solved)
+        t = np.full(idx.size, np.nan) if t_start is None else np.array(t_start, dtype=np.float64)
         t[sel] = paper(sel, f[sel], np.full(sel.size, np.nan))[0]  # (no guess: the same bits either way)
         g[:] = factor_of(every, f, paper(every, f, t, heat_only=True)[1])
         _fixed_point(f, t, g, every, lambda pos, fk, tk: _with_factor(paper, factor_of, pos, fk, tk), slope)
+        sel = np.flatnonzero(l_solved & inductance_too)
         _fixed_point(f, t, g, sel, lambda pos, fk, tk: _with_factor(with_l, factor_of, pos, fk, tk), slope,
                      solve_all=True)  # fmt: skip
+        return t
+    axis, feasible = _axis(move, built, idx, ratio, f0, rho_at)
+    if t_start is None:  # (the axis's search of the shortest move starts from a move it can make in T_s)
+        t = np.full(idx.size, np.inf)
+        ok = np.flatnonzero(feasible(every))
+        t[ok] = axis(ok, f[ok], t[ok])[0]
     else:
-        axis = _axis(move, built, res, idx, f0, rho_at)
-        g[:] = factor_of(every, f, axis(every, f, t, heat_only=True)[1])
-        _fixed_point(f, t, g, every, lambda pos, fk, tk: _with_factor(axis, factor_of, pos, fk, tk), slope)
-    out = t_s.copy()
-    out[idx] = t * scale
-    # a candidate feasible in T_s moves in T_s: its shortest move a hair above it (a resistor sized to a limit, the
-    # fixed point's tolerance: 338 of pick_and_place's with "auto", 2.5e-5 at most) is T_s
-    total = move.move_time * scale
-    out = np.where(res.feasible & (out > total) & (out <= total * (1.0 + _AT_TS)), total, out)
-    order = res.order
-    if move.objective == "time":  # (ties: the larger margin to 12 digits, then the index, as the engines)
-        cand = np.flatnonzero(res.feasible)
-        order = cand[np.lexsort((cand, -np.round(res.margin[cand], 12), out[cand]))].astype(np.int64)
-    return dataclasses.replace(res, min_move_time=out, order=order)
+        t = np.array(t_start, dtype=np.float64)
+        ok = every
+    g[ok] = factor_of(ok, f[ok], axis(ok, f[ok], t[ok], heat_only=True)[1])
+    _fixed_point(f, t, g, ok, lambda pos, fk, tk: _with_factor(axis, factor_of, pos, fk, tk), slope)
+    return t
 
 
 def other_moves(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray, res: EngineResult, distances: FloatArray,
@@ -210,12 +236,11 @@ def _fixed_point(f: FloatArray, t: FloatArray, g: FloatArray, sel: np.ndarray,
         g[pos] = np.where(solved, g_new, nxt)
 
 
-def _paper(move: MoveSpec, built: Built, res: EngineResult, idx: np.ndarray, f0: FloatArray,
+def _paper(move: MoveSpec, built: Built, res: EngineResult, idx: np.ndarray, ratio: FloatArray, f0: FloatArray,
            rho_at: Callable[[FloatArray, np.ndarray], FloatArray]) -> tuple[Step, Step, np.ndarray]:  # fmt: skip
     """The paper engine's :data:`Step` of the candidates ``pos`` (positions in ``idx``; ``built`` made at their
     factors ``f0``): the paper's move, the move with the winding inductance, and where ``res`` solved the move
-    with it."""
-    ratio = res.gear_ratio[idx]
+    with it; at ``ratio``."""
     inertia = built.params.inertia
     eta = theory.eta_from_gear(ratio, inertia, move.load_inertia)
     ome = theory.one_minus_eta_from_gear(ratio, inertia, move.load_inertia)
@@ -250,15 +275,17 @@ def _paper(move: MoveSpec, built: Built, res: EngineResult, idx: np.ndarray, f0:
     return paper, with_l, l_solved
 
 
-def _axis(move: MoveSpec, built: Built, res: EngineResult, idx: np.ndarray, f0: FloatArray,
-          rho_at: Callable[[FloatArray, np.ndarray], FloatArray]) -> Step:  # fmt: skip
-    """The real-axis engine's :data:`Step` (as :func:`_paper`)."""
+def _axis(move: MoveSpec, built: Built, idx: np.ndarray, ratio: FloatArray, f0: FloatArray,
+          rho_at: Callable[[FloatArray, np.ndarray], FloatArray]) -> tuple[Step, Callable]:  # fmt: skip
+    """The real-axis engine's :data:`Step` (as :func:`_paper`), and ``feasible(pos)``: whether the move in ``T_s``
+    is within every limit at the factors ``f0``."""
     from motorsel.core.axis_checks import Setup, checks, shortest
 
-    ratio = res.gear_ratio[idx]
+    def setup(pos: np.ndarray, f: FloatArray) -> Setup:
+        return Setup(move, rescaled(built.take(pos), f / f0[pos], move), rho_at(f, pos))
 
     def step(pos: np.ndarray, f: FloatArray, t: FloatArray, heat_only: bool = False) -> tuple[FloatArray, FloatArray]:
-        s = Setup(move, rescaled(built.take(pos), f / f0[pos], move), rho_at(f, pos))
+        s = setup(pos, f)
         every = np.arange(pos.size)
         if not heat_only:
             t = shortest(s, s.take(every), ratio[pos])
@@ -266,7 +293,11 @@ def _axis(move: MoveSpec, built: Built, res: EngineResult, idx: np.ndarray, f0: 
         diss = checks(s, s.take(every), ratio[pos], np.where(ok, t, move.move_time))["dissipation"]
         return t, np.where(ok, diss, np.nan)
 
-    return step
+    def feasible(pos: np.ndarray) -> np.ndarray:
+        s = setup(pos, f0[pos])
+        return checks(s, s.take(np.arange(pos.size)), ratio[pos], move.move_time)["reasons"] == 0
+
+    return step, feasible
 
 
-__all__ = ["ITER", "other_moves", "refine"]
+__all__ = ["ITER", "other_moves", "refine", "shortest_warm", "time_order"]
