@@ -38,6 +38,9 @@ from motorsel.core.spec import BAD_DATA, INDUCTANCE_NEGLECTED, EngineResult, Mov
 
 _AT_TS = 1e-4  # a feasible candidate's shortest move up to this much above T_s is T_s (the tolerance's, 3e-5)
 
+RhoAt = Callable[[FloatArray, np.ndarray], FloatArray]
+"""``rho_at(f, pos)``: the series resistor's ``rho`` of the positions ``pos`` at resistance factors ``f``."""
+
 ITER = 12
 """Passes of the fixed point at most (Wegstein's; 3 to 7 on the bundled examples with either drive, most candidates
 done after 2 or 3)."""
@@ -83,13 +86,7 @@ def shortest_warm(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray, re
     solved that; the real axis's), or None: solved here first (at another ratio).  ``inf`` where a real axis cannot
     make the move in ``T_s`` at ``ratio`` at all.  Not ``inductance_too``: the paper's move alone (a search's
     first, cheap stage)."""
-    f0 = factor[idx]
-    rho = res.rho[idx]
-    built = build(move, catalog, factor, idx, series_ratio)
-
-    def rho_at(f: FloatArray, sel: np.ndarray) -> FloatArray:  # the resistor keeps its ohms (a ratio its ratio)
-        return rho[sel] if move.series_resistance == "rho" else rho[sel] * f0[sel] / f
-
+    built, f0, rho_at = _setup(move, catalog, factor, res, idx, series_ratio)
     factor_of = _factor_of(move, idx, r25, rth_total, t_max)
     f = f0.copy()
     g = np.zeros(idx.size)
@@ -97,7 +94,7 @@ def shortest_warm(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray, re
     every = np.arange(idx.size)
     if uses_paper_engine(move):  # the paper's move first (closed form, every candidate), then the move with L
         # from there where the engine solved it (its shortest move differs by about L / R, its heat a little)
-        paper, with_l, l_solved = _paper(move, built, res, idx, ratio, f0, rho_at)
+        paper, with_l, _, l_solved = _paper(move, built, res, idx, ratio, f0, rho_at)
         # (``res`` may have their moves with L, or not: solved again, the paper's, at the T_s cycle's winding)
         sel = every if t_start is None else np.flatnonzero(l_solved)
         t = np.full(idx.size, np.nan) if t_start is None else np.array(t_start, dtype=np.float64)
@@ -137,35 +134,34 @@ def other_moves(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray, res:
     idx = np.flatnonzero((res.reasons & np.uint32(BAD_DATA)) == 0)
     if idx.size == 0 or np.size(times) == 0:
         return shortest, longest
-    f0 = factor[idx]
-    built = build(move, catalog, factor, idx)
-    ratio = res.gear_ratio[idx]
-    eta = theory.eta_from_gear(ratio, built.params.inertia, move.load_inertia)
-    ome = theory.one_minus_eta_from_gear(ratio, built.params.inertia, move.load_inertia)
-    l_solved = built.params.inductance > 0.0  # (as the engine's other_moves: with L wherever it is selected)
+    built, f0, rho_at = _setup(move, catalog, factor, res, idx, None)
+    _, _, longest_in, _ = _paper(move, built, res, idx, res.gear_ratio[idx], f0, rho_at)
     factor_of = _factor_of(move, idx, r25, rth_total, t_max)
+    every = np.arange(idx.size)
     for col, ts in enumerate(np.asarray(times, dtype=np.float64)):
+        one = longest_in(float(ts))
 
-        def step(pos: np.ndarray, f: FloatArray, _: FloatArray, ts: float = float(ts)) -> tuple[FloatArray, FloatArray]:
-            p = rescaled(built.take(pos), f / f0[pos], move).params
-            c = dataclasses.replace(p, ratio=ratio[pos], free=np.zeros(pos.size, dtype=bool))
-            r = res.rho[idx[pos]] * (1.0 if move.series_resistance == "rho" else f0[pos] / f)
-            op = operating_point(c, eta[pos], ome[pos], ratio[pos], r, ts, 1.0, move)  # (1 rad: scaled below)
-            lk = np.flatnonzero(l_solved[pos])
-            if lk.size:
-                op_l, ok = inductance.operating_point(c.take(lk), ratio[pos][lk], r[lk], ts, 1.0, move)
-                op = {k: v.copy() for k, v in op.items()}
-                for k, v in op_l.items():
-                    if k in op and np.ndim(op[k]) == 1:
-                        op[k][lk] = np.where(ok, v, op[k][lk])
-            dist = longest_distance(c, None, None, ratio[pos], r, ts, move, op=op)
-            return dist, factor_of(pos, f, op["motor_dissipation_avg"] * dist * dist)
+        def step(pos: np.ndarray, fk: FloatArray, tk: FloatArray, one: Step = one) -> tuple[FloatArray, FloatArray]:
+            return _with_factor(one, factor_of, pos, fk, tk)
 
         f = f0.copy()
-        dist, g = step(np.arange(idx.size), f, longest[idx, col])
-        _fixed_point(f, dist, g, np.arange(idx.size), step, np.full(idx.size, np.nan))
+        dist, g = step(every, f, longest[idx, col])
+        _fixed_point(f, dist, g, every, step, np.full(idx.size, np.nan))
         longest[idx, col] = dist
     return shortest, longest
+
+
+def _setup(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray, res: EngineResult, idx: np.ndarray,
+           series_ratio: FloatArray | None) -> tuple[Built, FloatArray, RhoAt]:  # fmt: skip
+    """The candidates ``idx`` of ``res`` built at their ``factor``, those factors, and ``rho_at(f, pos)``: their series
+    resistor at factors ``f`` (its ohms kept; a ``"rho"`` ratio keeps its ratio)."""
+    f0 = factor[idx]
+    rho = res.rho[idx]
+
+    def rho_at(f: FloatArray, pos: np.ndarray) -> FloatArray:
+        return rho[pos] if move.series_resistance == "rho" else rho[pos] * f0[pos] / f
+
+    return build(move, catalog, factor, idx, series_ratio), f0, rho_at
 
 
 def _factor_of(move: MoveSpec, idx: np.ndarray, r25: FloatArray, rth_total: FloatArray,
@@ -237,10 +233,11 @@ def _fixed_point(f: FloatArray, t: FloatArray, g: FloatArray, sel: np.ndarray,
 
 
 def _paper(move: MoveSpec, built: Built, res: EngineResult, idx: np.ndarray, ratio: FloatArray, f0: FloatArray,
-           rho_at: Callable[[FloatArray, np.ndarray], FloatArray]) -> tuple[Step, Step, np.ndarray]:  # fmt: skip
+           rho_at: RhoAt) -> tuple[Step, Step, Callable, np.ndarray]:  # fmt: skip
     """The paper engine's :data:`Step` of the candidates ``pos`` (positions in ``idx``; ``built`` made at their
-    factors ``f0``): the paper's move, the move with the winding inductance, and where ``res`` solved the move
-    with it; at ``ratio``."""
+    factors ``f0``): the paper's move, the move with the winding inductance, ``longest(ts)``: the step of the
+    longest distance in ``ts`` (with ``L`` where it is solved; its ``t`` the distance), and where ``res`` solved
+    the move with it; at ``ratio``."""
     inertia = built.params.inertia
     eta = theory.eta_from_gear(ratio, inertia, move.load_inertia)
     ome = theory.one_minus_eta_from_gear(ratio, inertia, move.load_inertia)
@@ -272,11 +269,27 @@ def _paper(move: MoveSpec, built: Built, res: EngineResult, idx: np.ndarray, rat
             t_l[again], ok[again], diss[again] = t_a, ok_a, d_a
         return np.where(ok, t_l, np.nan), np.where(ok, diss, np.nan)
 
-    return paper, with_l, l_solved
+    def longest(ts: float) -> Step:
+        def step(pos: np.ndarray, f: FloatArray, _: FloatArray) -> tuple[FloatArray, FloatArray]:
+            c, r, g = cands(pos, f), rho_at(f, pos), ratio[pos]
+            op = operating_point(c, eta[pos], ome[pos], g, r, ts, 1.0, move)  # (over 1 rad: scaled below)
+            lk = np.flatnonzero(l_solved[pos])
+            if lk.size:
+                op_l, ok = inductance.operating_point(c.take(lk), g[lk], r[lk], ts, 1.0, move)
+                op = {k: v.copy() for k, v in op.items()}
+                for k, v in op_l.items():
+                    if k in op and np.ndim(op[k]) == 1:
+                        op[k][lk] = np.where(ok, v, op[k][lk])
+            dist = longest_distance(c, None, None, g, r, ts, move, op=op)
+            return dist, op["motor_dissipation_avg"] * dist * dist
+
+        return step
+
+    return paper, with_l, longest, l_solved
 
 
 def _axis(move: MoveSpec, built: Built, idx: np.ndarray, ratio: FloatArray, f0: FloatArray,
-          rho_at: Callable[[FloatArray, np.ndarray], FloatArray]) -> tuple[Step, Callable]:  # fmt: skip
+          rho_at: RhoAt) -> tuple[Step, Callable]:  # fmt: skip
     """The real-axis engine's :data:`Step` (as :func:`_paper`), and ``feasible(pos)``: whether the move in ``T_s``
     is within every limit at the factors ``f0``."""
     from motorsel.core.axis_checks import Setup, checks, shortest
