@@ -245,3 +245,32 @@ def test_the_fastest_free_gear_with_inductance_is_the_best_of_a_scan(bundled_cat
         t, ok = inductance.shortest_time(c, g, np.zeros(g.size), spec.distance, spec, np.full(g.size, 2e-3))
         assert ok.all()
         assert res.min_move_time[j] <= np.min(t) * (1.0 + 1e-4)
+
+
+@pytest.mark.parametrize(("vendor", "part"), [
+    ("maxon", "539487"),  # its gearheads: one was pick_and_place's candidate #7994 on this catalogue
+    ("Allied Motion", "MF0150075_300V"),  # direct coupling, frameless
+    ("Allied Motion", "MF0210025_300V"),
+])  # fmt: skip
+def test_a_longer_move_is_never_the_infeasible_one(bundled_catalog, vendor, part):  # noqa: F811
+    """Feasibility is monotone in the move time: a candidate that makes the move in ``T`` makes it in any longer
+    time.  These underdamped windings' moves beyond ``omega T`` ~ 200 were refused by the inductive solver (it
+    followed at most 64 of the current's oscillations) and the engine fell back to the paper's move, whose plug
+    current ``~2U/R`` broke the 10 A limit: 40 candidates of ``pick_and_place`` were feasible at its 0.2145 s,
+    infeasible from 0.25 s to 0.40 s and feasible again beyond (the gearhead of ``maxon 539487``: its shortest
+    move 0.214 s).  Now every move is solved with ``L`` (no "inductance L/R" flag) and none of the times fails."""
+    from engine_helpers import motor_alone
+
+    one = motor_alone(bundled_catalog, vendor, part)
+    spec = _spec("pick_and_place.toml")
+    feasible = []
+    for t in (0.22, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.7, 1.0):
+        res = eng.evaluate(dataclasses.replace(spec, move_time=t), one)
+        solved = (one.motors.terminal_inductance[res.motor_index] > 0.0) & (res.gear_ratio > 0.0)
+        assert solved.any()
+        assert not np.any(res.unchecked[solved] & INDUCTANCE_NEGLECTED), t
+        feasible.append(res.feasible)
+    f = np.array(feasible)
+    assert f.any()
+    later_fails = np.flip(np.logical_or.accumulate(np.flip(~f, 0), 0), 0)
+    assert not np.any(f[:-1] & later_fails[1:]), f.astype(int)

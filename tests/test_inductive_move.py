@@ -216,7 +216,7 @@ def test_refused_and_extreme_inputs_give_finite_zeros_and_no_warning():
 
 
 def test_a_candidate_does_not_depend_on_its_batch():
-    """The continuation's step count and the zero count follow the batch's worst case: the answers must not."""
+    """The continuation's step count follows the batch's worst case: the answers must not."""
     c = _draw(2000, seed=3)
     full = _solve(c, k_max=1.0)
     assert np.count_nonzero(full.min_move_time == 0.0) <= 2  # refused only far outside the catalogue
@@ -290,3 +290,109 @@ def test_the_coarse_continuation_finds_the_fine_ones_root_and_falls_back_where_i
     np.testing.assert_array_equal(ok, ok4)
     np.testing.assert_allclose(b[ok], b4[ok], rtol=1e-12, atol=0.0)
     np.testing.assert_allclose(a[ok], a4[ok], rtol=1e-12, atol=0.0)
+
+
+def _draw_long(n: int, seed: int = 7) -> dict[str, np.ndarray]:
+    """Long moves of underdamped windings, the bundled catalogue's other regime (``pick_and_place``'s engine solves
+    such moves: ``4 tau_e / tau_m`` 1-39, ``T / tau_m`` 210-2.5e5, ``omega T`` 200-1.6e5): the switches sit within a
+    few time constants of the end, the first segment holds hundreds of the current's oscillations."""
+    rng = np.random.default_rng(seed)
+
+    def lu(lo: float, hi: float) -> np.ndarray:
+        return np.exp(rng.uniform(np.log(lo), np.log(hi), n))
+
+    res, kt, tau_m = lu(0.17, 42.0), lu(2.4e-3, 0.80), lu(1.2e-3, 1.9e-2)
+    inertia = tau_m * kt * kt / res
+    return {"res": res, "ind": lu(0.26, 10.0) * tau_m * res, "kt": kt, "ke": kt, "inertia": inertia,
+            "dist": lu(0.1, 100.0), "t": lu(200.0, 1e5) * tau_m}  # fmt: skip
+
+
+def test_long_moves_of_an_underdamped_winding_are_solved_and_land_at_rest():
+    """They were refused (``NO_CONVERGENCE``: the current's zeros were followed one by one, at most 64, so ``omega T``
+    up to ~200) and the engine fell back to the paper's move, whose plug current ``~2 U / R`` is 1.4-3.2 times the
+    real peak of these: a peak-current rejection where the motor makes the move.  Now solved for any ``omega T``;
+    checked against the ODE (the sample below reaches ``omega T`` ~ 5,000; 20,000 was checked once, to 2e-12)."""
+    c = _draw_long(400)
+    r = _solve(c, k_max=np.full(400, 1.0))
+    wt = np.sqrt(c["ke"] * c["kt"] / (c["ind"] * c["inertia"]) - (0.5 * c["res"] / c["ind"]) ** 2) * c["t"]
+    assert np.all(r.underdamped) and np.min(wt) < 300.0 and np.max(wt) > 3e4, (np.min(wt), np.max(wt))
+    assert np.all(r.reasons == 0), np.unique(r.reasons, return_counts=True)
+    assert np.all(r.min_move_time > 0.0)
+    plug = 2.0 * r.voltage / c["res"]  # the paper's peak (the plug at the reversal), what the engine used
+    assert np.median(plug / r.peak_current) > 1.3
+    picks = np.flatnonzero(wt < 6000.0)[:6]
+    assert picks.size == 6
+    for j in picks:
+        cj = {key: float(v[j]) for key, v in c.items()}
+        s = simulate(cj["res"], cj["ind"], cj["kt"], cj["ke"], cj["inertia"], r.voltage[j], r.switch_time[j],
+                     r.reverse_time[j], cj["t"], cj["dist"])  # fmt: skip
+        msg = f"case {j}: omega T {wt[j]:.0f}"
+        assert s.distance == pytest.approx(cj["dist"], rel=1e-9), msg
+        assert abs(s.speed) <= 1e-9 * s.peak_speed and abs(s.current) <= 1e-9 * s.peak_current, msg
+        assert r.peak_current[j] == pytest.approx(s.peak_current, rel=1e-9), msg
+        assert r.peak_speed[j] == pytest.approx(s.peak_speed, rel=1e-9), msg
+        assert r.energy_drawn[j] == pytest.approx(s.energy_drawn, rel=1e-9), msg
+        assert abs(r.energy_returned[j] - s.energy_returned) <= 1e-9 * s.energy_drawn, msg
+        assert r.copper_loss[j] == pytest.approx(s.copper_loss, rel=1e-9), msg
+
+
+def test_long_moves_of_an_underdamped_winding_need_no_less_voltage_on_a_fine_grid():
+    """Time-optimality where the old sampled Pontryagin check could not see (512 samples over ``T``, the switching
+    structure within the last ``T / 100``): the linear programme over piecewise-constant voltages on intervals fine
+    near the end never goes below the solver's voltage and closes on it as the intervals halve."""
+    c = _draw_long(400)
+    r = _solve(c)
+    wt = np.sqrt(c["ke"] * c["kt"] / (c["ind"] * c["inertia"]) - (0.5 * c["res"] / c["ind"]) ** 2) * c["t"]
+    for j in (int(np.argmin(wt)), int(np.argsort(wt)[200]), int(np.argmax(wt))):
+        cj = [float(c[key][j]) for key in ("res", "ind", "kt", "ke", "inertia", "dist", "t")]
+        tail = 1.5 * (cj[-1] - r.switch_time[j])  # the last stretch, fine: both switches are in it
+        u = []
+        for fine in (150, 300):
+            widths = np.concatenate([np.full(40, (cj[-1] - tail) / 40), np.full(fine, tail / fine)])
+            u.append(least_voltage(*cj, widths=widths)[0])
+        v = r.voltage[j]
+        assert u[0] >= v * (1.0 - 1e-10) and u[1] >= v * (1.0 - 1e-10), j
+        assert u[1] - v <= 0.6 * (u[0] - v) + 1e-10 * v, j
+        assert u[1] <= v * (1.0 + 1e-6), j
+
+
+def test_the_pontryagin_count_agrees_with_a_dense_sampling():
+    """The closed-form count of the switching function's zeros (its extremes are a geometric sequence) against the
+    sign changes of 40,000 samples over the move (the check this replaced, on a grid 80 times finer), on draws where
+    the sampling resolves every half period, among them
+    two-switch roots that are not optimal (some with the first segment vanishing, ``a -> T``)."""
+    from motorsel.core.moves import _inductive_roots as rt
+    from motorsel.core.moves import _inductive_segments as sg
+
+    rng = np.random.default_rng(2)
+    n = 3000
+
+    def lu(lo: float, hi: float) -> np.ndarray:
+        return np.exp(rng.uniform(np.log(lo), np.log(hi), n))
+
+    res, kt, tau_m = lu(0.2, 40.0), lu(3e-3, 0.8), lu(1e-3, 2e-2)
+    inertia = tau_m * kt * kt / res
+    t = 2.0 * tau_m * lu(1e-2, 1e3)
+    ind_ = t * lu(1e-3, 1e2) * res
+    b, a, conv = rt.underdamped(res, ind_, kt, kt, inertia, t)
+    r = sg.rates(res, ind_, kt, kt, inertia)
+    keep = np.flatnonzero(conv & ~r.over & (r.root * t < 3000.0))
+    rk, tk, bk, ak = r.take(keep), t[keep], b[keep], a[keep]
+    found = rt.pontryagin_ok(rk, tk, bk, ak)
+    e_t, s_t = sg.es(rk, tk)
+    c1, c2 = -0.5 * s_t, -0.5 * (1.0 - e_t)
+    e_b, s_b = sg.es(rk, bk)
+    c0 = -(c1 * e_b + c2 * s_b)
+    sampled = np.ones(keep.size, dtype=bool)
+    for part in np.array_split(np.arange(keep.size), 20):
+        tau = tk[part] * (np.arange(1, 40000) / 40000)[:, None]
+        e, s = sg.es(rk.take(part), tau)
+        sig = c0[part] + c1[part] * e + c2[part] * s
+        e_m, s_m = sg.es(rk.take(part), 0.5 * (ak[part] + bk[part]))
+        mid = np.sign(c0[part] + c1[part] * e_m + c2[part] * s_m)
+        want = np.where((tau > bk[part]) & (tau < ak[part]), mid, -mid)
+        near = (np.abs(tau - bk[part]) < 1e-6 * tk[part]) | (np.abs(tau - ak[part]) < 1e-6 * tk[part])
+        scale = np.max(np.abs(sig), axis=0)
+        sampled[part] = np.all(near | (sig * want > -1e-12 * scale), axis=0) & (mid != 0.0)
+    assert keep.size > 1500 and 40 < np.count_nonzero(~sampled) < 500  # both answers are exercised
+    np.testing.assert_array_equal(found, sampled)

@@ -414,7 +414,7 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
     ok = np.flatnonzero(valid) if not light else np.zeros(0, dtype=np.int64)
     min_time = min_times(move, eval_params, ok, out["eta"], ome, out["gear_ratio"], out["rho"], l_solved)
     unchecked = np.where(l_solved, unchecked & np.uint32(~INDUCTANCE_NEGLECTED & 0xFFFFFFFF), unchecked)
-    # where the move with L could not be solved (inductive.UNDERDAMPED and the like) the paper's move stands: say so
+    # where the move with L could not be solved (inductive.UNDERDAMPED, NO_CONVERGENCE) the paper's move stands: say so
     unchecked |= np.where((params.inductance > 0.0) & ~l_solved, np.uint32(INDUCTANCE_NEGLECTED), np.uint32(0))
     out["min_move_time"] = min_time
 

@@ -17,19 +17,24 @@ from scipy.optimize import linprog
 
 
 def least_voltage(res: float, ind: float, kt: float, ke: float, inertia: float, distance: float, t_end: float,
-                  n: int = 2000) -> tuple[float, np.ndarray]:  # fmt: skip
-    """``(U, u)``: the least voltage and the optimal control (``n`` interval values) of the discretised move."""
+                  n: int = 2000, widths: np.ndarray | None = None) -> tuple[float, np.ndarray]:  # fmt: skip
+    """``(U, u)``: the least voltage and the optimal control (``n`` interval values) of the discretised move.
+
+    ``widths``: optional interval lengths (summing to ``t_end``; ``n`` is then their number), e.g. fine where a long
+    move's switches are, within a few time constants of its end."""
     a = np.array([[-res / ind, -ke / ind, 0.0], [kt / inertia, 0.0, 0.0], [0.0, 1.0, 0.0]])
     aug = np.zeros((4, 4))
     aug[:3, :3] = a
     aug[0, 3] = 1.0 / ind
-    m = expm(aug * (t_end / n))
-    phi, gam = m[:3, :3], m[:3, 3]
+    if widths is None:
+        widths = np.full(n, t_end / n)
+    n = len(widths)
     cols = np.empty((3, n))
-    v = gam.copy()
+    carry = np.eye(3)  # the transition from the end of interval j to the end of the move
     for j in range(n - 1, -1, -1):  # the final state's response to u_j
-        cols[:, j] = v
-        v = phi @ v
+        m = expm(aug * widths[j])
+        cols[:, j] = carry @ m[:3, 3]
+        carry = carry @ m[:3, :3]
     target = np.array([0.0, 0.0, distance])
     scale = np.max(np.abs(cols), axis=1)
     a_eq = np.hstack([cols / scale[:, None], np.zeros((3, 1))])

@@ -29,7 +29,6 @@ _EPS = float(np.finfo(np.float64).eps)
 _STEPS = 1.25  # continuation: L grows by at most this factor per step (where the fast steps did not converge)
 _FAST_STEPS = 4.0  # the first try's factor
 _MAX_STEPS = 200
-_GRID = 512  # Pontryagin check: samples of the switching function over the move
 
 
 def phi(lam: FloatArray, t: FloatArray) -> FloatArray:
@@ -202,29 +201,54 @@ def _continuation(res: FloatArray, ind: FloatArray, ke: FloatArray, kt: FloatArr
 
 
 def pontryagin_ok(r: sg.Rates, t: FloatArray, b: FloatArray, a: FloatArray) -> np.ndarray:
-    """Whether the switching function ``sigma(tau) = c0 + c1 E(tau) + c2 S(tau)`` (``tau = T - t``) that vanishes at
-    ``b`` and ``a`` has the move's signs (+ on ``(0, b)``, - on ``(b, a)``, + on ``(a, T)``, up to one sign) and no
-    other zero; sampled on a grid where ``omega T >= pi`` (elsewhere true by Rolle: ``sigma'`` has one zero)."""
+    """Whether the switching function ``sigma(tau) = c0 + f(tau)``, ``f = c1 E(tau) + c2 S(tau)`` (``tau = T - t``),
+    that vanishes at ``b`` and ``a`` has no other zero in ``(0, T)`` and the move's signs (``sigma(0)`` and ``sigma(T)``
+    alike, the other sign between ``b`` and ``a``); checked where
+    ``omega T >= pi`` (elsewhere true by Rolle: ``sigma'`` has one zero).
+
+    Exact, not sampled: ``f`` is a damped oscillation without offset, so ``sigma``'s extremes are ``x_0 + j pi /
+    omega`` (the zeros of ``f'``), ``f`` there is ``f(x_0) (-q)^j`` with ``q = e^{-alpha pi / omega}``, and
+    ``sigma`` is monotone between them: its zeros are the sign changes of ``sigma(0), sigma(x_0), ...,
+    sigma(x_(N-1)), sigma(T)``, counted in closed form (the extremes with ``|f| > |c0|`` alternate in sign, the
+    others have ``c0``'s) however many periods the move holds.  An extreme within ``1e-12`` of ``|c0|`` (a double
+    zero, within rounding) is not counted as a crossing."""
     need = ~r.over & (r.root * t >= np.pi)
     ok = np.ones(b.shape, dtype=bool)
     if not need.any():
         return ok
     k = np.flatnonzero(need)
-    rk, tk, bk, ak = r.take(k), t[k], b[k], a[k]
-    e_t, s_t = sg.es(rk, tk)
-    c1, c2 = -0.5 * s_t, -0.5 * (1.0 - e_t)
-    e_b, s_b = sg.es(rk, bk)
-    c0 = -(c1 * e_b + c2 * s_b)
-    tau = tk * (np.arange(1, _GRID) / _GRID)[:, None]
-    e, s = sg.es(rk, tau)
-    sig = c0 + c1 * e + c2 * s
-    e_m, s_m = sg.es(rk, 0.5 * (ak + bk))
-    sign_mid = np.sign(c0 + c1 * e_m + c2 * s_m)
-    want = np.where((tau > bk) & (tau < ak), sign_mid, -sign_mid)
-    scale = np.max(np.abs(sig), axis=0)
-    near = (np.abs(tau - bk) < 1e-6 * tk) | (np.abs(tau - ak) < 1e-6 * tk)
-    fine = near | (sig * want > -1e-12 * scale)
-    ok[k] = np.all(fine, axis=0) & (sign_mid != 0.0)
+    rk, tk, bk = r.take(k), t[k], b[k]
+    with np.errstate(all="ignore"):
+        e_t, s_t = sg.es(rk, tk)
+        c1, c2 = -0.5 * s_t, -0.5 * (1.0 - e_t)
+        e_b, s_b = sg.es(rk, bk)
+        c0 = -(c1 * e_b + c2 * s_b)
+        x0 = sg.zeros(rk, c2 - rk.alpha * c1, rk.gamma2 * c1 - rk.alpha * c2, tk, 1)[0]  # sigma's first extreme
+        half = np.pi / rk.root
+        n_ext = np.where(x0 < tk, 1.0 + np.floor((tk - x0) / half), 0.0)
+        e_x, s_x = sg.es(rk, x0)
+        f0 = c1 * e_x + c2 * s_x
+        s_0, s_end = c0 + c1, c0 + c1 * e_t + c2 * s_t  # sigma(0) (E = 1, S = 0) and sigma(T)
+        lq = rk.alpha * half
+        big = np.log(np.abs(f0)) - np.log(np.abs(c0)) - 1e-12  # |f_j| > |c0| (1 + 1e-12) for j < big / lq
+        n_big = np.clip(np.ceil(np.where(np.isfinite(big), big / lq, np.inf)), 0.0, n_ext)
+        n_big = np.where(np.isnan(n_big), n_ext, n_big)
+        so, sc = np.sign(f0), np.sign(c0)
+        alt = np.where(np.mod(np.maximum(n_big - 1.0, 0.0), 2.0) == 1.0, -so, so)  # sign of the last big one
+        changes = np.maximum(n_big - 1.0, 0.0) + ((n_big > 0.0) & (n_big < n_ext) & (alt != sc))
+        first = np.where(n_big > 0.0, so, sc)
+        last = np.where(n_big == n_ext, alt, sc)
+        scale = np.maximum(np.maximum(np.abs(c0), np.abs(f0)), np.maximum(np.abs(s_0), np.abs(s_end)))
+        tiny = 1e-12 * scale
+        sg0 = np.where(np.abs(s_0) <= tiny, first, np.sign(s_0))
+        sg_end = np.where(np.abs(s_end) <= tiny, last, np.sign(s_end))
+        ends = np.where(n_ext > 0.0, (sg0 != first).astype(float) + (last != sg_end), (sg0 != sg_end).astype(float))
+        zeros = np.where(n_ext > 0.0, changes, 0.0) + ends
+        # and the move's signs: sigma(T) (on (a, T)) and sigma(0) (on (0, b)) alike, the middle (b, a) the other's
+        e_m, s_m = sg.es(rk, 0.5 * (a[k] + bk))
+        sign_mid = np.sign(c0 + c1 * e_m + c2 * s_m)
+        signs = (sign_mid != 0.0) & (sg0 == sg_end) & (sign_mid != sg0)
+    ok[k] = (zeros == 2.0) & (sc != 0.0) & signs
     return ok
 
 

@@ -43,7 +43,6 @@ REASON_TEXT: dict[int, str] = {
     UNDERDAMPED: "underdamped winding (4 L/R > J R/k^2): the time-optimal move needs more than two voltage reversals",
 }
 _EPS = float(np.finfo(np.float64).eps)
-_ZERO_CAP = 64  # underdamped: zeros of the current per segment the outputs follow (omega T up to ~200)
 
 
 @dataclass(frozen=True)
@@ -102,28 +101,55 @@ def _paper(res: FloatArray, ke: FloatArray, kt: FloatArray, inertia: FloatArray,
             "peak_speed": w1, "drawn": drawn, "returned": zero, "ok": np.isfinite(drawn)}  # fmt: skip
 
 
-def _states(r: sg.Rates, t: FloatArray, b: FloatArray, a: FloatArray, m: int) -> dict:
-    """Peak current, peak speed and the energies at unit drive, from the switch instants."""
+def _states(r: sg.Rates, t: FloatArray, b: FloatArray, a: FloatArray) -> dict:
+    """Peak current, peak speed and the energies at unit drive, from the switch instants.
+
+    Along a segment the current (``E q0 + S q1``) and the speed's deviation from the segment's steady speed are
+    damped oscillations without offset.  Underdamped, both flip sign and shrink by ``q = e^{-alpha pi / omega}``
+    every half period ``pi / omega``: the current's zeros (the speed's extremes, where the supply power changes
+    sign) are ``z_0 + j pi / omega``, the speed's deviation there ``eps_0 (-q)^j``, and the current's extremes shrink
+    the same way.  So the peaks are at the first zeros and extreme, and the energy booked between consecutive zeros
+    is a geometric series, summed in closed form however many periods the segment holds (a long move's first
+    segment: ``omega T`` up to ~1e5 on the bundled catalogue).  Overdamped: at most one zero and one extreme."""
     durations = (t - a, a - b, b)
     i0, w0 = np.zeros_like(t), np.zeros_like(t)
     peak_i, peak_w = np.zeros_like(t), np.zeros_like(t)
     drawn, returned = np.zeros_like(t), np.zeros_like(t)
+    under = ~r.over
+    half = np.where(under, np.pi / np.where(under, r.root, 1.0), np.inf)  # the zeros' spacing
+    lq = np.where(under, r.alpha * np.where(under, half, 0.0), 0.0)  # -ln q
+    q = np.exp(-lq)
+    one_q2 = np.where(under, -np.expm1(-2.0 * lq), 1.0)  # 1 - q^2
     for sign, d in zip((1.0, -1.0, 1.0), durations, strict=True):
         q0, q1 = sg.current_coeffs(r, sign, i0, w0)
-        tz = sg.zeros(r, q0, q1, d, m)  # the current's zeros: the speed's extremes, the energy's sign changes
-        tx = sg.zeros(r, q1 - r.alpha * q0, r.gamma2 * q0 - r.alpha * q1, d, m)  # the current's extremes
-        # sg.step at the zeros, the extremes and the segment's end, from one E, S over all of them
-        e, s = sg.es(r, np.concatenate([tz, tx, d[None]]))
+        z0 = sg.zeros(r, q0, q1, d, 1)[0]  # the current's first zero (d: none)
+        x0 = sg.zeros(r, q1 - r.alpha * q0, r.gamma2 * q0 - r.alpha * q1, d, 1)[0]  # its first extreme
+        z1 = np.minimum(z0 + half, d)
+        e, s = sg.es(r, np.stack([z0, z1, x0, d]))
         eps0 = w0 - sign / r.ke
         cur = e * i0 + s * q1  # q1 = -alpha i0 - (k_e / L) eps0
         spd = e * eps0 + s * (r.kt_j * i0 + r.alpha * eps0) + sign / r.ke
-        wz, ix, i1, w1 = spd[:m], cur[m : 2 * m], cur[2 * m], spd[2 * m]
-        peak_i = np.maximum(peak_i, np.maximum(np.max(np.abs(ix), axis=0), np.abs(i1)))
-        peak_w = np.maximum(peak_w, np.maximum(np.max(wz, axis=0), w1))
-        w_pts = np.concatenate([w0[None], wz, w1[None]])
-        dw = sign * np.diff(w_pts, axis=0)
-        drawn += np.sum(np.maximum(dw, 0.0), axis=0) / r.kt_j
-        returned += np.sum(np.maximum(-dw, 0.0), axis=0) / r.kt_j
+        wz0, wz1, ix, i1, w1 = spd[0], spd[1], cur[2], cur[3], spd[3]
+        peak_i = np.maximum(peak_i, np.maximum(np.abs(ix), np.abs(i1)))
+        peak_w = np.maximum(peak_w, np.maximum(np.maximum(wz0, wz1), w1))
+        # the zeros in (0, d): z_0 + j pi / omega, j < nz; the speed's deviation at the last, eps_z (-q)^(nz - 1)
+        has = z0 < d
+        nz = np.where(has, 1.0 + np.floor(np.where(under & has, (d - z0) / half, 0.0)), 0.0)
+        eps_z = wz0 - sign / r.ke
+        odd = np.mod(np.maximum(nz - 1.0, 0.0), 2.0) == 1.0
+        w_last = sign / r.ke + eps_z * np.where(odd, -1.0, 1.0) * np.exp(-lq * np.maximum(nz - 1.0, 0.0))
+        first = sign * np.where(has, wz0 - w0, w1 - w0)
+        last = np.where(has, sign * (w1 - w_last), 0.0)
+        # between consecutive zeros (j = 0 .. nz - 2): sign (eps_(j+1) - eps_j) = c (-1)^j q^j
+        c = -sign * eps_z * (1.0 + q)
+        k = np.maximum(nz - 1.0, 0.0)
+        n_even, n_odd = np.ceil(0.5 * k), np.floor(0.5 * k)
+        s_even = np.where(n_even > 0.0, -np.expm1(-2.0 * lq * n_even) / one_q2, 0.0)
+        s_odd = np.where(n_odd > 0.0, q * -np.expm1(-2.0 * lq * n_odd) / one_q2, 0.0)
+        up = np.where(c > 0.0, c * s_even, -c * s_odd)
+        down = np.where(c > 0.0, c * s_odd, -c * s_even)
+        drawn += (np.maximum(first, 0.0) + np.maximum(last, 0.0) + up) / r.kt_j
+        returned += (np.maximum(-first, 0.0) + np.maximum(-last, 0.0) + down) / r.kt_j
         i0, w0 = i1, w1
     return {"peak_current": peak_i, "peak_speed": peak_w, "drawn": drawn, "returned": returned,
             "end_current": i0, "end_speed": w0}  # fmt: skip
@@ -156,16 +182,10 @@ def _unit_move(res: FloatArray, ind: FloatArray, ke: FloatArray, kt: FloatArray,
                 out["unverified"][g] = ok & ~verified
                 ok &= verified
                 per_volt = tg - 2.0 * (a - b)
-                wt = np.max(np.where(ok, r.root * tg, 0.0), initial=0.0)
-                m = int(np.ceil(wt / np.pi)) + 1
-                if m > _ZERO_CAP:
-                    ok &= r.root * tg < (_ZERO_CAP - 1) * np.pi
-                    m = _ZERO_CAP
             else:
                 b, a, ok = rt.overdamped(r, tg)
                 per_volt = rt.distance_per_volt_over(r, tg, b)
-                m = 1
-            st = _states(r, tg, b, a, m)
+            st = _states(r, tg, b, a)
             # the rest conditions at T, recomputed from the closed-form segments: a check of the roots
             i_ref = np.maximum(st["peak_current"], 1e-300)
             w_ref = np.maximum(st["peak_speed"], 1e-300)
