@@ -81,9 +81,12 @@ def overdamped(r: sg.Rates, t: FloatArray, iters: int = 200) -> tuple[FloatArray
             loa = np.where(f < 0.0, ba, loa)
             hia = np.where(f > 0.0, ba, hia)
             bn = ba - f / df
-            inside = (bn > loa) & (bn < hia) & np.isfinite(bn)
+            # a Newton step of a few ulp is the root (f at its rounding noise): taken, even where the noise puts
+            # it a rounding outside the bracket (bisecting from there took ~35 more steps, on 5 % of the calls)
+            tiny = np.abs(bn - ba) <= 4.0 * _EPS * ba
+            inside = ((bn > loa) & (bn < hia) | tiny) & np.isfinite(bn)
             bn = np.where(inside, bn, 0.5 * (loa + hia))
-            conv = (np.abs(bn - ba) <= 4.0 * _EPS * ba) | (f == 0.0) | (hia - loa <= 4.0 * _EPS * hia)
+            conv = tiny | (f == 0.0) | (hia - loa <= 4.0 * _EPS * hia)
             b[act] = bn
             done[act] = conv
             keep = ~conv
