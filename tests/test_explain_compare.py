@@ -5,13 +5,17 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import pytest
-from engine_helpers import EC90_24V, RE40_24V, RE40_48V, make_catalog
+from engine_helpers import EC90_24V, RE40_24V, RE40_48V, make_catalog, motor_alone
+from selection_helpers import bundled_catalog, bundled_db_url  # noqa: F401
 
 from motorsel.core.engine import AxisSpec, MoveSpec, evaluate
 from motorsel.explain import _one_candidate
 from motorsel.explain.compare import compare
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "data" / "examples"
 
 MOVES = [
     MoveSpec(1.2e-4, math.pi / 2, 0.06, kinds=("gear",), voltage_max=48.0, current_max=40.0),
@@ -113,3 +117,39 @@ def test_the_shortest_optimal_move_is_the_bisections(move: MoveSpec, row: dict, 
             assert math.isnan(got)
         else:
             assert got == pytest.approx(ref, rel=3e-9, abs=0.0)
+
+
+def test_the_optimal_column_is_the_move_the_engine_solved_with_the_inductance(bundled_catalog) -> None:  # noqa: F811
+    """The paper's engine solves this move with the winding inductance (L/R 3.7 ms against the 60 ms move,
+    strongly underdamped); the comparison's optimal column showed the loaded solver's L = 0 move beside it (121 A
+    of plugging spike and 44.3 V against the header's 37.7 A and 45.4 V).  Now its numbers are the move with L's:
+    against the ODE of the circuit and shaft integrated at the engine's voltage and switch times
+    (``tests/reference/inductive_ode.py``)."""
+    import numpy as np
+
+    from motorsel import selection
+    from motorsel.core.candidates import build
+    from motorsel.core.engine import resistance_factor
+    from motorsel.explain import curves
+    from tests.reference.inductive_ode import simulate
+
+    spec = selection.evaluated_spec(selection.as_request(EXAMPLES / "pick_and_place.toml"))
+    one = motor_alone(bundled_catalog, "Allied Motion", "MF0150075_300V")
+    spec = dataclasses.replace(spec, kinds=("gear",))
+    res = evaluate(spec, one)
+    lm = curves.inductive_move(spec, one, res)
+    assert lm is not None
+    opt = compare(spec, one, res)["rows"]["optimal"]
+    assert opt["voltage"] == pytest.approx(float(res.voltage[0]), rel=1e-12)
+    assert opt["peak_current"] == pytest.approx(float(res.peak_current[0]), rel=1e-12)
+    s = simulate(lm["resistance"], lm["inductance"], lm["k_t"], lm["k_e"], lm["inertia"], lm["voltage"],
+                 lm["switch_time"], lm["reverse_time"], spec.move_time, spec.distance * float(res.gear_ratio[0]))
+    assert opt["peak_current"] == pytest.approx(s.peak_current, rel=1e-8)
+    assert opt["peak_speed"] == pytest.approx(s.peak_speed, rel=1e-8)
+    assert opt["energy_drawn"] == pytest.approx(s.energy_drawn, rel=1e-8)
+    assert opt["copper_loss"] == pytest.approx(s.copper_loss, rel=1e-8)
+    c = build(spec, one, resistance_factor(res, one)).params
+    kt = float(c.stall_torque[0] * c.resistance[0] / c.nominal_voltage[0])
+    rms = np.sqrt(s.copper_loss / (lm["resistance"] * spec.move_time))
+    assert opt["rms_torque"] == pytest.approx(kt * rms, rel=1e-8)
+    assert opt["peak_current"] < 0.5 * 2.0 * opt["voltage"] / lm["resistance"]  # far below the L = 0 plug
