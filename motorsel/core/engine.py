@@ -182,7 +182,8 @@ first), then kept while the temperature converges at it."""
 TIME_RATIO_PASSES = 5
 
 
-def evaluate(move: MoveSpec, catalog: CatalogArrays, *, series_ratio: FloatArray | None = None) -> EngineResult:
+def evaluate(move: MoveSpec, catalog: CatalogArrays, *, series_ratio: FloatArray | None = None,
+             shortest: bool = True) -> EngineResult:
     """Evaluate every candidate of ``catalog`` for ``move`` and rank the feasible ones.
 
     Parameters
@@ -195,6 +196,11 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays, *, series_ratio: FloatArray
         The paper's engine with ``series_resistance = "rho"``: each candidate's own ``rho = R_e / R_m`` (one
         per candidate of :func:`motorsel.core.candidates.build`'s layout) instead of ``series_value``: a sweep
         over ``rho`` in one evaluation (``explain``'s picture 4).
+    shortest : bool
+        False: without the shortest move (``min_move_time`` 0 throughout), every other array as with it: for a
+        caller that needs the verdicts and the order alone (``explain``'s place in the ranking; the shortest
+        move is most of the paper engine's time with a dwell).  Refused under the ``"time"`` objective, whose
+        order it is.
 
     Returns
     -------
@@ -204,7 +210,11 @@ def evaluate(move: MoveSpec, catalog: CatalogArrays, *, series_ratio: FloatArray
     """
     if series_ratio is not None and not uses_paper_engine(move):
         raise ValueError("evaluate: series_ratio is the paper engine's (a real axis takes series_value alone)")
-    res, _ = _warm(move, catalog, series_ratio)
+    if not shortest and move.objective == "time":
+        raise ValueError("evaluate: shortest=False under the time objective (its order is the shortest move)")
+    res, _ = _warm(move, catalog, series_ratio, shortest=shortest)
+    if not shortest:
+        res = dataclasses.replace(res, min_move_time=np.zeros(len(res)))
     return res
 
 
@@ -230,7 +240,8 @@ def _solve(move: MoveSpec, catalog: CatalogArrays, factor: FloatArray | None, su
 
 
 def _warm(move: MoveSpec, catalog: CatalogArrays, series_ratio: FloatArray | None = None,
-          fixed_free: FloatArray | None = None) -> tuple[EngineResult, FloatArray | None]:  # fmt: skip
+          fixed_free: FloatArray | None = None,
+          shortest: bool = True) -> tuple[EngineResult, FloatArray | None]:  # fmt: skip
     """The evaluation at the warm winding and the resistance factor it was solved at (None: cold, ``R_25``).
 
     With a dwell every candidate's move is solved again at ``R(T) / R_25`` of the temperature its own cycle
@@ -241,14 +252,16 @@ def _warm(move: MoveSpec, catalog: CatalogArrays, series_ratio: FloatArray | Non
 
     Under the ``"time"`` objective with a dwell, the free gears' ratios are then searched again for the shortest
     move at its own cycle's winding (:func:`motorsel.core.warm_ratio.fastest_ratio`) and, where one moves, the free
-    gears evaluated again at them (``fixed_free``: one ratio per candidate, each free gear's, not searched)."""
+    gears evaluated again at them (``fixed_free``: one ratio per candidate, each free gear's, not searched).
+    Not ``shortest``: every pass light (no shortest move), see :func:`evaluate`."""
     fixed = move.winding_temperature
+    light = not shortest
     if fixed is not None:  # every candidate at that temperature
         factor = np.asarray(thermal.resistance_at(1.0, fixed), dtype=np.float64)
-        res = _solve(move, catalog, factor, series_ratio=series_ratio)
+        res = _solve(move, catalog, factor, light=light, series_ratio=series_ratio)
         return dataclasses.replace(res, ratings=_ratings(move, catalog, res, factor)), factor
     if not move.repeats:  # a single move: the datasheet's R_25
-        res = _solve(move, catalog, None, series_ratio=series_ratio)
+        res = _solve(move, catalog, None, light=light, series_ratio=series_ratio)
         return dataclasses.replace(res, ratings=_ratings(move, catalog, res, None)), None
     built = build(move, catalog)
     r25, rth, t_max = _thermal_columns(catalog, built.motor_index)
@@ -301,17 +314,20 @@ def _warm(move: MoveSpec, catalog: CatalogArrays, series_ratio: FloatArray | Non
     if merge and extras is not None:  # the paper's: every candidate as last solved, its shortest move added
         from motorsel.core.engine_kernel import with_min_move_time
 
-        res = with_min_move_time(move, catalog, f, res, extras, series_ratio, inductance_too=False)
+        res = with_min_move_time(move, catalog, f, res, extras, series_ratio, inductance_too=False, times=shortest)
     elif merge:  # every candidate as last solved, at its final factor; the shortest move of the feasible ones
         fe = np.flatnonzero(res.feasible)
         # each at the factor of its last light pass: the free gears' ratios of that pass, not searched again
-        top = _solve(move, catalog, f, fe, free_ratios=last[fe])
+        top = _solve(move, catalog, f, fe, light=light, free_ratios=last[fe])
         res = _put(res, top, fe)
         from motorsel.core.engine_axis import refit
 
         res = dataclasses.replace(res, order=fe[top.order], fit=refit(built, res))  # (fit: the motor's free gear)
     else:
-        res = _solve(move, catalog, f, time_ratio=fast, free_ratios=last if axis else None, series_ratio=series_ratio)
+        res = _solve(move, catalog, f, light=light, time_ratio=fast, free_ratios=last if axis else None,
+                     series_ratio=series_ratio)  # fmt: skip
+    if light:
+        return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
     # the shortest move at its own cycle's winding temperature (solved above at the T_s cycle's)
     res = warm_time.refine(as_axis(move) if axis else move, catalog, f, res, r25, rth, t_max, series_ratio)
     if fixed_free is None and move.objective == "time" and "gear" in move.kinds:

@@ -262,11 +262,12 @@ def evaluate_catalog(move: MoveSpec, catalog: CatalogArrays, resistance_factor: 
 
 def with_min_move_time(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatArray | None,
                        res: EngineResult, extras: dict[str, np.ndarray], series_ratio: FloatArray | None = None,
-                       inductance_too: bool = True) -> EngineResult:  # fmt: skip
+                       inductance_too: bool = True, times: bool = True) -> EngineResult:  # fmt: skip
     """``res`` (light evaluations of every candidate, each at its own ``resistance_factor``, with their ``extras``)
     with ``min_move_time`` and ``order`` as the full evaluation at those factors gives them: the same numbers
     (each candidate's depend on its own data alone), without solving every move again.  Not ``inductance_too``:
-    the paper's shortest moves alone (:mod:`motorsel.core.warm_time` solves them with the inductance)."""
+    the paper's shortest moves alone (:mod:`motorsel.core.warm_time` solves them with the inductance).  Not
+    ``times``: the order alone (``min_move_time`` 0; not under the ``"time"`` objective)."""
     built = build(move, catalog, resistance_factor, series_ratio=series_ratio)
     params, valid = built.params, built.valid
     eval_params = params
@@ -275,7 +276,7 @@ def with_min_move_time(move: MoveSpec, catalog: CatalogArrays, resistance_factor
         ratio = params.ratio.copy()
         ratio[gear] = res.gear_ratio[gear]
         eval_params = dataclasses.replace(params, ratio=ratio, free=np.zeros(len(params), dtype=bool))
-    ok = np.flatnonzero(valid)
+    ok = np.flatnonzero(valid) if times else np.zeros(0, dtype=np.int64)
     l_solved = np.asarray(extras["inductance_solved"], dtype=bool)
     min_time = min_times(move, eval_params, ok, res.eta, extras["ome"], res.gear_ratio, res.rho,
                          l_solved & inductance_too)  # fmt: skip

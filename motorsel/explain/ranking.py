@@ -34,9 +34,12 @@ class Coupling:
 
 
 def ranking(request: MoveRequest, arrays: CatalogArrays) -> Ranking:
-    """``motorsel rank``'s evaluation of ``request``: the filtered catalogue and the screened result."""
+    """``motorsel rank``'s evaluation of ``request``: the filtered catalogue and the screened result; without the
+    shortest moves (``min_move_time`` 0) but under the ``"time"`` objective, whose order they are: the verdicts
+    and the order are the same (``tests/test_engine.py``), and the place is all explain takes from it."""
     filtered, _ = apply_filter(arrays, request.filter)
-    return filtered, screen(request, eng.evaluate(evaluated_spec(request), filtered))
+    spec = evaluated_spec(request)
+    return filtered, screen(request, eng.evaluate(spec, filtered, shortest=spec.objective == "time"))
 
 
 def _motor_in(filtered: CatalogArrays, arrays: CatalogArrays, mi: int) -> int | None:
