@@ -216,3 +216,40 @@ def test_a_real_axis_free_gear_is_fastest_at_its_own_winding(bundled_catalog: Ca
                 continue
             other = evaluate(dataclasses.replace(move, ratio_min=g * s, ratio_max=g * s), one)
             assert other.min_move_time[0] >= t * (1.0 - 1e-9), (int(i), g, s, t, float(other.min_move_time[0]))
+
+
+@pytest.mark.parametrize(("example", "changes"), [
+    ("robot_arm", {}),  # gravity on the arm: a higher ratio holds it with less current, and runs cooler
+    ("robot_arm", {"drive_mode": "servo", "current_max": 10.0}),
+    ("cycle_vertical_lift", {"objective": "peak"}),
+])  # fmt: skip
+def test_a_real_axis_free_gear_needs_the_least_voltage_at_its_own_winding(
+        example: str, changes: dict, bundled_catalog: CatalogArrays) -> None:  # noqa: F811
+    """A real axis with a dwell: the free gear's ratio is the one of the least objective value (the voltage; the
+    peak power under ``"peak"``) at its own cycle's winding.  The engine searched it at the winding of its last
+    pass and stopped at that fixed point; a review found ``robot_arm``'s maxon ECXZ19M1KN46K1SC1D474A at 162.67:1
+    needing 3.537 V and rejected for heat, where 185:1 needs 3.439 V and passes (364 of its 1,035 free gears moved,
+    by up to 0.19 in ln G).  Now no ratio 4 % either side is lower, each evaluated alone at that ratio."""
+    from engine_helpers import motor_alone
+
+    move = _example(example, kinds=("gear",), **changes)
+    key = "input_power_peak" if move.objective == "peak" else "voltage"
+    named = motor_alone(bundled_catalog, "maxon", "ECXZ19M1KN46K1SC1D474A").motors.id[0]
+    ids = np.asarray(bundled_catalog.motors.id)
+    rng = np.random.default_rng(4)
+    motors = np.unique(np.concatenate([np.flatnonzero(ids == named), rng.choice(ids.size, 11, replace=False)]))
+    cat = sub_catalog(bundled_catalog, motors, np.zeros(0, dtype=np.int64))
+    res = evaluate(move, cat)
+    checked = 0
+    for i in np.flatnonzero(res.gear_ratio > 0.0):
+        g, v = float(res.gear_ratio[i]), float(getattr(res, key)[i])
+        one = sub_catalog(cat, np.array([res.motor_index[i]]), np.zeros(0, dtype=np.int64))
+        for s in (0.96, 1.04):
+            if not move.ratio_min <= g * s <= move.ratio_max:
+                continue
+            fixed = dataclasses.replace(move, ratio_min=g * s, ratio_max=g * s)
+            other = float(getattr(evaluate(fixed, one, shortest=False), key)[0])
+            if other > 0.0:
+                assert v <= other * (1.0 + 1e-5), (int(i), g, s, v, other)
+                checked += 1
+    assert checked >= 8

@@ -330,39 +330,16 @@ def _warm(move: MoveSpec, catalog: CatalogArrays, series_ratio: FloatArray | Non
         return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
     # the shortest move at its own cycle's winding temperature (solved above at the T_s cycle's)
     res = warm_time.refine(as_axis(move) if axis else move, catalog, f, res, r25, rth, t_max, series_ratio)
-    if fixed_free is None and move.objective == "time" and "gear" in move.kinds:
-        res = _fastest_free(move, catalog, res, f, built, (r25, rth, t_max), series_ratio)
+    if fixed_free is None and "gear" in move.kinds and (move.objective == "time" or axis):
+        from motorsel.core import engine_free  # (the free gears' ratios at their own winding: it calls back _warm)
+
+        if move.objective == "time":
+            searched = as_axis(move) if axis else move
+            res = engine_free.fastest_free(move, searched, catalog, res, f, built, (r25, rth, t_max), series_ratio,
+                                           _warm, _put)  # fmt: skip
+        else:
+            res = engine_free.least_free(move, catalog, res, f, built, _warm, _put)
     return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
-
-
-def _fastest_free(move: MoveSpec, catalog: CatalogArrays, res: EngineResult, f: FloatArray, built,  # type: ignore[no-untyped-def]
-                  cols: tuple, series_ratio: FloatArray | None) -> EngineResult:  # fmt: skip
-    """:func:`_warm`'s ``res`` with its free gears at the ratio whose shortest move at its own cycle's winding is
-    shortest, each evaluated again there (``f`` updated in place)."""
-    from motorsel.core import warm_ratio
-
-    axis = not uses_paper_engine(move)
-    code = COUPLINGS.index("gear")
-    t = res.min_move_time
-    gi = np.flatnonzero((res.coupling == code) & np.isfinite(t) & (t > 0.0))
-    if gi.size == 0:
-        return res
-    g_new = warm_ratio.fastest_ratio(as_axis(move) if axis else move, catalog, f, res, gi, *cols, series_ratio)
-    if np.array_equal(g_new, res.gear_ratio[gi]):
-        return res
-    every = np.flatnonzero(res.coupling == code)  # the layout of the free gears alone: every motor's, in order
-    fixed = res.gear_ratio[every].copy()
-    fixed[np.searchsorted(every, gi)] = g_new
-    sr = None if series_ratio is None else np.asarray(series_ratio)[every]
-    again, f_gear = _warm(dataclasses.replace(move, kinds=("gear",)), catalog, sr, fixed_free=fixed)
-    res = _put(res, again, every)
-    f[every] = f_gear
-    res = dataclasses.replace(res, order=warm_time.time_order(res))
-    if axis:
-        from motorsel.core.engine_axis import refit
-
-        res = dataclasses.replace(res, fit=refit(built, res))  # (fit: against the motor's free gear)
-    return res
 
 
 def _put(base: _T, sub: _T, idx: np.ndarray) -> _T:

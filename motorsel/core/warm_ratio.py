@@ -1,5 +1,7 @@
-"""The free gear's ratio under the ``"time"`` objective with a dwell: the ratio whose shortest move, at the winding
-temperature of its own cycle (:func:`motorsel.core.warm_time.shortest_warm`), is shortest.
+"""The free gear's ratio at its own cycle's winding: under the ``"time"`` objective with a dwell, the ratio whose
+shortest move, at the winding temperature of its own cycle (:func:`motorsel.core.warm_time.shortest_warm`), is
+shortest (:func:`fastest_ratio`); on a real axis under the other objectives, the ratio of the least value at its own
+winding (:func:`least_ratio`).
 
 The engines search the fastest ratio at a fixed winding resistance (:func:`motorsel.core.shortest.fastest_ratio`,
 :func:`motorsel.core.axis_fastest.fastest_ratio`), and with a dwell that is the resistance of the cycle in ``T_s``;
@@ -119,4 +121,31 @@ def _golden(times, lo: FloatArray, hi: FloatArray) -> tuple[FloatArray, FloatArr
     return best_x, best_t
 
 
-__all__ = ["fastest_ratio"]
+_LEAST_STEPS = (0.15, 0.04)  # [ln G] the least value's parabolas' half-widths, from G0 then from the best
+
+
+def least_ratio(x0: FloatArray, lo: FloatArray, hi: FloatArray, values) -> FloatArray:  # type: ignore[no-untyped-def]
+    """A real axis's free gears under the other objectives with a dwell: the ``ln G`` whose objective value (the
+    least voltage, peak power or average dissipation) at its own cycle's winding is least, from the engine's ``x0``.
+
+    The axis engine searches the ratio at the winding resistance of the last pass and iterates the two to a fixed
+    point: there the ratio is the best *at that resistance*, but a higher ratio runs cooler (less current holds a
+    load torque) and its own winding needs less voltage still (a review found the ideal gear of ``robot_arm`` up
+    to 2.7 % off in voltage, and 68-109 of its free gears rejected for heat where their least-voltage ratio
+    passes).  ``values(x_rows)``: each row of trial ``ln G`` (one per free gear) evaluated at its own winding
+    (``inf`` where it has no move).  ``x0``'s own value is evaluated alike (the fixed point's tolerance moves it by
+    ~1e-5), then two parabolas (:data:`_LEAST_STEPS`); the best ratio evaluated, ``x0`` where none is lower."""
+    v0 = values(x0[None, :])[0]
+    out_x, out_v = x0.copy(), v0.copy()
+
+    def rows(x: FloatArray, at: np.ndarray) -> FloatArray:  # (_parabola's form: every candidate at once)
+        return values(x)
+
+    for delta in _LEAST_STEPS:
+        for x, v in _parabola(rows, out_x.copy(), out_v.copy(), delta, lo, hi):
+            better = v < out_v
+            out_x, out_v = np.where(better, x, out_x), np.where(better, v, out_v)
+    return np.where(np.isfinite(v0) & (out_v < v0), out_x, x0)
+
+
+__all__ = ["fastest_ratio", "least_ratio"]
