@@ -219,7 +219,7 @@ def test_load_line_and_holding_point_are_the_hand_formulas(explained, catalog, k
     assert ex.curves["speed_torque"]["frame_sign"] == {"up": 1.0, "down": -1.0}
 
 
-def test_axis_numbers_in_the_axis_units(explained) -> None:
+def test_axis_numbers_in_the_axis_units(explained, catalog) -> None:
     ex = explained["gearhead"]
     ax = ex.axis
     assert ax["units"] == {"position": "m", "speed": "m/s", "force": "N"}
@@ -240,6 +240,11 @@ def test_axis_numbers_in_the_axis_units(explained) -> None:
     assert set(data["phases"]["up"]["accelerate"]) == {"duration", "angle", "distance", "torque", "inertia_torque",
                                                        "load_torque"}  # fmt: skip
     assert any(f["field"] == "no_load_current" for f in data["motor"]["fields"])
+    # the nominal current sets the continuous rating (the heat limit): shown with the value the engine takes
+    shown = {f["field"]: f for f in data["motor"]["fields"]}
+    i_n = float(catalog.motors.nominal_current[list(catalog.motors.part_number).index("148867")])
+    assert shown["nominal_current"]["used_for"].startswith("thermal limit")
+    assert math.isfinite(i_n) and shown["nominal_current"]["value"] == i_n
 
 
 # ---- pictures -----------------------------------------------------------------------------------------------------

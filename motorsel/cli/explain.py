@@ -155,6 +155,7 @@ _DISPLAY = {
     "torque_constant": ("mN·m/A", 1e3, 0.0),
     "stall_current": ("A", 1.0, 0.0),
     "max_speed": ("rpm", _RPM, 0.0),
+    "nominal_current": ("A", 1.0, 0.0),
     "thermal_resistance_winding_housing": ("K/W", 1.0, 0.0),
     "thermal_resistance_housing_ambient": ("K/W", 1.0, 0.0),
     "max_winding_temperature": ("°C", 1.0, -273.15),

@@ -41,6 +41,7 @@ _MOTOR_FIELDS = (
     ("torque_constant", "N*m/A"),
     ("stall_current", "A"),
     ("max_speed", "rad/s"),
+    ("nominal_current", "A"),
     ("thermal_resistance_winding_housing", "K/W"),
     ("thermal_resistance_housing_ambient", "K/W"),
     ("max_winding_temperature", "K"),
@@ -56,6 +57,7 @@ USED_FOR = {
     "torque_constant": "not used (k_t = Q_mo R_m / V_n)",
     "stall_current": "not used (V_n / R_m)",
     "max_speed": "speed limit",
+    "nominal_current": "thermal limit (continuous current, derated)",
     "thermal_resistance_winding_housing": "thermal limit",
     "thermal_resistance_housing_ambient": "thermal limit",
     "max_winding_temperature": "thermal limit",
@@ -64,9 +66,9 @@ USED_FOR = {
 }
 
 
-AXIS_MOTOR_FIELDS = (*_MOTOR_FIELDS[:7], ("no_load_current", "A"), *_MOTOR_FIELDS[7:11],
+AXIS_MOTOR_FIELDS = (*_MOTOR_FIELDS[:7], ("no_load_current", "A"), *_MOTOR_FIELDS[7:12],
                      ("thermal_time_constant_winding", "s"), ("thermal_time_constant_motor", "s"),
-                     *_MOTOR_FIELDS[11:])  # fmt: skip
+                     *_MOTOR_FIELDS[12:])  # fmt: skip
 AXIS_USED_FOR = {**USED_FOR, "no_load_current": "motor friction k_t I_0",
                  "thermal_time_constant_winding": "winding temperature", "thermal_time_constant_motor":
                  "winding temperature over a cycle (the housing node)"}  # fmt: skip
