@@ -361,6 +361,11 @@ def footer_text(result: RankResult) -> str:
     rejected = result.rejected_by_reason()
     if rejected:
         lines.append("Rejected: " + "; ".join(f"{escape(reason)}: {n}" for reason, n in rejected.items()) + ".")
+    lower = lower_limit_might_pass(result)
+    if lower:
+        lines.append(f"Servo drive: each move uses the drive's full current limit; {lower} candidate"
+                     f"{'' if lower == 1 else 's'} rejected only for heat or gearhead torque might pass with a lower "
+                     "limit set on the drive (not searched: try a smaller --current-max; docs/drives.md).")  # fmt: skip
     unchecked = result.unchecked_by_reason()
     if unchecked:
         lines.append(
@@ -372,6 +377,23 @@ def footer_text(result: RankResult) -> str:
     if left:
         lines.append("Left out by \\[filter]: " + ", ".join(f"{n} {k}" for k, n in left.items()) + ".")
     return "\n".join(lines)
+
+
+def lower_limit_might_pass(result: RankResult) -> int:
+    """On a servo drive: the listed candidates rejected only for what the current drives (heat, winding
+    temperature, gearhead peak and RMS torque, the margin), which a lower current limit can relieve (the engine
+    runs every move at the full limit: a larger one can reject a candidate a smaller one passes)."""
+    import numpy as np
+
+    from motorsel.core import engine as eng
+    from motorsel.rank_screen import MARGIN, listed
+
+    if result.request.spec.drive_mode != "servo":
+        return 0
+    r = result.engine
+    relieved = np.uint32(eng.THERMAL | eng.WINDING | eng.GEARHEAD_TORQUE | eng.GEARHEAD_CONTINUOUS | MARGIN)
+    only = (r.reasons != 0) & ((r.reasons & ~relieved) == 0) & ((r.reasons & relieved & ~np.uint32(MARGIN)) != 0)
+    return int(np.count_nonzero(only & listed(result.request, r)))
 
 
 def cycle_line(m: Any) -> str:
