@@ -109,13 +109,14 @@ def test_rack_gantry(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
 
 def test_robot_arm(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
     # maxon motors on catalogue planetaries, every limit checked; the gravity torque pushes the ratio each motor
-    # needs (its ideal gear's) to ~1.6x the paper's unloaded optimum
+    # needs (its ideal gear's, the least voltage at its own winding) to ~1.8x the paper's unloaded optimum (1.6x
+    # before the ratio was searched at its own winding: 236670's 43.7:1 needed 17.49 V, its 49.9:1 17.17 V)
     top = _top("robot_arm", bundled_catalog)
     assert [c["part_number"] for c in top[:4]] == ["236670", "236662", "272770", "272768"]
     assert [c["gearhead_part_number"] for c in top[:4]] == ["166939", "166939", "326665", "326665"]
     assert all(c["vendor"] == "maxon" and not c["unchecked"] for c in top)
     for c in top[:4]:
-        assert 43 <= c["required_ratio"] <= 61
-        assert c["required_ratio"] / c["gear_ratio_unloaded"] == pytest.approx(1.6, abs=0.05)
+        assert 49 <= c["required_ratio"] <= 69
+        assert c["required_ratio"] / c["gear_ratio_unloaded"] == pytest.approx(1.8, abs=0.05)
         assert 2.5 <= c["up"]["voltage"] / c["down"]["voltage"] <= 2.9
         assert c["holding_current"] > 0
