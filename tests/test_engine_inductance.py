@@ -186,8 +186,11 @@ def test_where_the_move_is_not_solved_with_inductance_its_numbers_hold(bundled_c
 
 def test_below_the_ratio_share_the_papers_ratio_costs_less_than_1e_4(bundled_catalog):  # noqa: F811
     """The stated bound of ``RATIO_SHARE``: the free gears whose ``L / R`` is just below it keep the paper's ratio;
-    the least voltage with ``L`` over a fine scan of ratios is within 1e-4 of the voltage at that ratio."""
-    spec = _spec("pick_and_place.toml", objective="rated", kinds=("gear",))
+    the least voltage with ``L`` over a fine scan of ratios is within 1e-4 of the voltage at that ratio.  At a fixed
+    winding temperature, the datasheet's 25 degC (the scan's candidates are at one resistance; with a dwell the
+    ratio is the least voltage at its own winding, which moves with the ratio: ``tests/test_warm_time.py``; at 100
+    degC the worst of these costs 1.04e-4)."""
+    spec = _spec("pick_and_place.toml", objective="rated", kinds=("gear",), winding_temperature=298.15)
     res = eng.evaluate(spec, bundled_catalog)
     c_all = _params(spec, res, bundled_catalog)
     share = c_all.inductance / (c_all.resistance * spec.move_time)

@@ -49,7 +49,9 @@ def test_pick_and_place(bundled_catalog: CatalogArrays) -> None:  # noqa: F811
     assert (first["part_number"], first["gearhead_part_number"]) == ("283835", "407883")  # EC-max 16 + GP 16
     assert first["unchecked"] == [] and first["binding_limit"] == "gearhead peak torque"
     assert 0.1 <= first["margin"] < 0.11 and first["gear_ratio"] == pytest.approx(19.2, rel=0.01)
-    assert first["required_ratio"] == pytest.approx(22.5, rel=0.01)
+    # (the least voltage at its own winding: 22.55 V at 24.1:1, 22.67 V at 22.5:1, which the fixed point of the
+    # ratio searched at the last pass's winding gave before 2026-12-22)
+    assert first["required_ratio"] == pytest.approx(24.1, rel=0.01)
     # the fully checked motors first, then the ones with a limit not checked (FAULHABER 2237S from there)
     checked = [not x["unchecked"] for x in rows]
     assert checked == sorted(checked, reverse=True)

@@ -219,13 +219,14 @@ def test_a_real_axis_free_gear_is_fastest_at_its_own_winding(bundled_catalog: Ca
 
 
 @pytest.mark.parametrize(("example", "changes"), [
+    ("pick_and_place", {}),  # the paper's engine (283835: 22.5:1 needed 22.67 V, 24.1:1 22.55 V)
     ("robot_arm", {}),  # gravity on the arm: a higher ratio holds it with less current, and runs cooler
     ("robot_arm", {"drive_mode": "servo", "current_max": 10.0}),
     ("cycle_vertical_lift", {"objective": "peak"}),
 ])  # fmt: skip
-def test_a_real_axis_free_gear_needs_the_least_voltage_at_its_own_winding(
+def test_a_free_gear_needs_the_least_voltage_at_its_own_winding(
         example: str, changes: dict, bundled_catalog: CatalogArrays) -> None:  # noqa: F811
-    """A real axis with a dwell: the free gear's ratio is the one of the least objective value (the voltage; the
+    """With a dwell, both engines: the free gear's ratio is the one of the least objective value (the voltage; the
     peak power under ``"peak"``) at its own cycle's winding.  The engine searched it at the winding of its last
     pass and stopped at that fixed point; a review found ``robot_arm``'s maxon ECXZ19M1KN46K1SC1D474A at 162.67:1
     needing 3.537 V and rejected for heat, where 185:1 needs 3.439 V and passes (364 of its 1,035 free gears moved,

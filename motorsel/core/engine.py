@@ -324,13 +324,11 @@ def _warm(move: MoveSpec, catalog: CatalogArrays, series_ratio: FloatArray | Non
 
         res = dataclasses.replace(res, order=fe[top.order], fit=refit(built, res))  # (fit: the motor's free gear)
     else:
-        res = _solve(move, catalog, f, light=light, time_ratio=fast, free_ratios=last if axis else None,
-                     series_ratio=series_ratio)  # fmt: skip
-    if light:
-        return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
-    # the shortest move at its own cycle's winding temperature (solved above at the T_s cycle's)
-    res = warm_time.refine(as_axis(move) if axis else move, catalog, f, res, r25, rth, t_max, series_ratio)
-    if fixed_free is None and "gear" in move.kinds and (move.objective == "time" or axis):
+        kw = {"time_ratio": fast, "free_ratios": last if axis else None, **given(None)}  # (the given ratios)
+        res = _solve(move, catalog, f, light=light, series_ratio=series_ratio, **kw)
+    if not light:  # the shortest move at its own cycle's winding temperature (solved above at the T_s cycle's)
+        res = warm_time.refine(as_axis(move) if axis else move, catalog, f, res, r25, rth, t_max, series_ratio)
+    if fixed_free is None and "gear" in move.kinds and (move.objective == "time" or series_ratio is None):
         from motorsel.core import engine_free  # (the free gears' ratios at their own winding: it calls back _warm)
 
         if move.objective == "time":
@@ -338,7 +336,7 @@ def _warm(move: MoveSpec, catalog: CatalogArrays, series_ratio: FloatArray | Non
             res = engine_free.fastest_free(move, searched, catalog, res, f, built, (r25, rth, t_max), series_ratio,
                                            _warm, _put)  # fmt: skip
         else:
-            res = engine_free.least_free(move, catalog, res, f, built, _warm, _put)
+            res = engine_free.least_free(move, catalog, res, f, built, _warm, _put, shortest)
     return dataclasses.replace(res, ratings=_ratings(move, catalog, res, f)), f
 
 

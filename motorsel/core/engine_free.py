@@ -4,9 +4,8 @@ the engine here).
 
 * :func:`fastest_free`: under the ``"time"`` objective with a dwell, the ratio whose shortest move at its own
   cycle's winding is shortest (:func:`motorsel.core.warm_ratio.fastest_ratio`).
-* :func:`least_free`: a real axis with a dwell under the other objectives, the ratio of the least objective value
-  (voltage, peak power, average dissipation) at its own cycle's winding (:func:`motorsel.core.warm_ratio.
-  least_ratio`).
+* :func:`least_free`: with a dwell under the other objectives, the ratio of the least objective value (voltage,
+  peak power, average dissipation) at its own cycle's winding (:func:`motorsel.core.warm_ratio.least_ratio`).
 
 Each evaluates the free gears that move again at their new ratios (``warm(..., fixed_free=...)``: the winding
 iterated at that ratio, not searched) and merges them into the result.
@@ -63,11 +62,11 @@ def fastest_free(move: MoveSpec, searched: MoveSpec, catalog: CatalogArrays, res
 
 
 def least_free(move: MoveSpec, catalog: CatalogArrays, res: EngineResult, f: FloatArray, built: Any, warm: Warm,
-               put: Put) -> EngineResult:  # fmt: skip
-    """A real axis's ``res`` with its free gears at the ratio of the least objective value at its own cycle's
-    winding, those that move evaluated again there (``f`` updated in place).  Not the paper's engine: on
-    ``pick_and_place`` one free gear of 1,035 moves by more than 1e-4.  The trial ratios of a parabola are
-    evaluated in one call, on the motors repeated once per trial (the free gears alone)."""
+               put: Put, shortest: bool = True) -> EngineResult:  # fmt: skip
+    """``res`` with its free gears at the ratio of the least objective value at its own cycle's winding, those that
+    move evaluated again there (``f`` updated in place); both engines.  The trial ratios of a parabola are
+    evaluated in one call, on the motors repeated once per trial (the free gears alone).  Not ``shortest``: those
+    that move evaluated again without their shortest move (:func:`motorsel.core.engine.evaluate`)."""
     from motorsel.core import warm_ratio
     from motorsel.core.engine_axis import refit
     from motorsel.core.engine_kernel import _order
@@ -98,13 +97,14 @@ def least_free(move: MoveSpec, catalog: CatalogArrays, res: EngineResult, f: Flo
     moved = np.flatnonzero(ok & (x != x0))
     if moved.size == 0:
         return res
-    again, f_gear = warm(gear, motors_only(catalog, motors[moved]), fixed_free=np.exp(x[moved]))
+    again, f_gear = warm(gear, motors_only(catalog, motors[moved]), fixed_free=np.exp(x[moved]), shortest=shortest)
     again = dataclasses.replace(again, motor_index=res.motor_index[every[moved]])  # (the whole catalogue's)
     res = put(res, again, every[moved])
     f[every[moved]] = f_gear
     order = _order(move, res.P_m, res.input_power_peak, res.motor_dissipation_avg, res.min_move_time, res.mass,
                    res.price, res.margin, res.feasible)  # fmt: skip
-    return dataclasses.replace(res, order=order.astype(np.int64), fit=refit(built, res))
+    res = dataclasses.replace(res, order=order.astype(np.int64))
+    return res if uses_paper_engine(move) else dataclasses.replace(res, fit=refit(built, res))  # (vs the free gear)
 
 
 def motors_only(catalog: CatalogArrays, idx: np.ndarray) -> CatalogArrays:

@@ -363,7 +363,9 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
     ``time_ratio`` (one per candidate built, used at the free gears): under the ``"time"`` objective, the free
     gear's fastest ratios already found for this move at these resistance factors (``EngineResult.gear_ratio`` of
     an evaluation of the same candidates, e.g. the warm winding's last light pass), taken instead of searching
-    again; each candidate's search depends on its own data alone, so they are the ratios the search gives."""
+    again; each candidate's search depends on its own data alone, so they are the ratios the search gives.  Under
+    the other objectives: the free gears' ratios to evaluate, not searched (their own winding's ratio search,
+    :mod:`motorsel.core.engine_free`)."""
     built = build(move, catalog, resistance_factor, subset, series_ratio)
     mi, pi, code, valid = built.motor_index, built.pair_index, built.coupling, built.valid
     unchecked, params = built.unchecked, built.params
@@ -371,7 +373,12 @@ def _evaluate(move: MoveSpec, catalog: CatalogArrays, resistance_factor: FloatAr
     diss_limit, winding_limit = params.dissipation_limit, params.winding_limit
     fit_objective = _FIT_PSI[move.objective]
     eval_params = params
-    if move.objective == "time":
+    if time_ratio is not None and move.objective != "time":  # the free gears at the ratios given, not searched
+        gear = np.flatnonzero(params.free & valid)
+        ratio = params.ratio.copy()
+        ratio[gear] = time_ratio[gear]
+        eval_params = dataclasses.replace(params, ratio=ratio, free=np.zeros(n, dtype=bool))
+    elif move.objective == "time":
         # the free gear at the ratio whose move is shortest within every limit (at the given rho; with
         # "auto", at rho = 0, after which rho makes that ratio feasible if needed)
         gear = np.flatnonzero(params.free & valid)

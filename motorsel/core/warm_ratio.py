@@ -122,6 +122,12 @@ def _golden(times, lo: FloatArray, hi: FloatArray) -> tuple[FloatArray, FloatArr
 
 
 _LEAST_STEPS = (0.15, 0.04)  # [ln G] the least value's parabolas' half-widths, from G0 then from the best
+LEAST_GAIN = 1e-5
+"""The least relative gain in the objective for which a free gear leaves the engine's ratio: the warm fixed point
+places each value to about this (0.01 K of winding is 4e-5 of its resistance), so a smaller gain is its noise.
+It also keeps the paper's special case the paper's: a real axis without load or loss gives the paper engine's
+free gear (``tests/test_engine_axis.py``, to 1e-9), which is not searched again (on ``pick_and_place`` no free
+gear gains more than 1e-4 by it)."""
 
 
 def least_ratio(x0: FloatArray, lo: FloatArray, hi: FloatArray, values) -> FloatArray:  # type: ignore[no-untyped-def]
@@ -134,7 +140,8 @@ def least_ratio(x0: FloatArray, lo: FloatArray, hi: FloatArray, values) -> Float
     to 2.7 % off in voltage, and 68-109 of its free gears rejected for heat where their least-voltage ratio
     passes).  ``values(x_rows)``: each row of trial ``ln G`` (one per free gear) evaluated at its own winding
     (``inf`` where it has no move).  ``x0``'s own value is evaluated alike (the fixed point's tolerance moves it by
-    ~1e-5), then two parabolas (:data:`_LEAST_STEPS`); the best ratio evaluated, ``x0`` where none is lower."""
+    ~1e-5), then two parabolas (:data:`_LEAST_STEPS`); the best ratio evaluated, ``x0`` where none is lower by
+    :data:`LEAST_GAIN`."""
     v0 = values(x0[None, :])[0]
     out_x, out_v = x0.copy(), v0.copy()
 
@@ -145,7 +152,7 @@ def least_ratio(x0: FloatArray, lo: FloatArray, hi: FloatArray, values) -> Float
         for x, v in _parabola(rows, out_x.copy(), out_v.copy(), delta, lo, hi):
             better = v < out_v
             out_x, out_v = np.where(better, x, out_x), np.where(better, v, out_v)
-    return np.where(np.isfinite(v0) & (out_v < v0), out_x, x0)
+    return np.where(np.isfinite(v0) & (out_v < v0 * (1.0 - LEAST_GAIN)), out_x, x0)
 
 
-__all__ = ["fastest_ratio", "least_ratio"]
+__all__ = ["LEAST_GAIN", "fastest_ratio", "least_ratio"]
