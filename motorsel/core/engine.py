@@ -252,8 +252,10 @@ def _warm(move: MoveSpec, catalog: CatalogArrays, series_ratio: FloatArray | Non
 
     Under the ``"time"`` objective with a dwell, the free gears' ratios are then searched again for the shortest
     move at its own cycle's winding (:func:`motorsel.core.warm_ratio.fastest_ratio`) and, where one moves, the free
-    gears evaluated again at them (``fixed_free``: one ratio per candidate, each free gear's, not searched).
-    Not ``shortest``: every pass light (no shortest move), see :func:`evaluate`."""
+    gears evaluated again at them (``fixed_free``: one ratio per candidate, each free gear's, not searched); under
+    the other objectives, at the ratio of the least objective value at its own cycle's winding
+    (:func:`motorsel.core.engine_free.least_free`).  Not ``shortest``: every pass light (no shortest move), see
+    :func:`evaluate`."""
     fixed = move.winding_temperature
     light = not shortest
     if fixed is not None:  # every candidate at that temperature
