@@ -89,8 +89,11 @@ KEY_TEXT: dict[str, str] = {
     "peak_force": "real axis: largest force the mechanism delivers to the load (a torque on a rotary load)",
     "peak_linear_speed": "real axis: peak load speed (an angular speed on a rotary load)",
     "holding_current": "real axis: current holding the load at rest after the move",
-    "energy_returned": "real axis: energy fed back to the supply per move",
-    "energy_in": "real axis: net energy drawn from the supply per move",
+    "energy_returned": "real axis: energy fed back to the supply per move (the largest of its directions or a "
+                       "cycle's moves, each on its own: up/down and cycle give each)",
+    "energy_in": "real axis: net energy drawn from the supply per move (the largest of its directions or a cycle's "
+                 "moves, each on its own, so it and energy_returned can come from different moves; a cycle's "
+                 "energy_in is the energy drawn, not net)",
     "eta_opt_unloaded": "real axis: the paper's optimum inertia ratio (no load torque, lossless), for comparison",
     "gear_ratio_unloaded": "real axis: the paper's optimum gear ratio (no load torque, lossless), for comparison",
     "load_share": "real axis: share of the peak motor torque that goes to the constant load",
@@ -108,7 +111,8 @@ KEY_TEXT: dict[str, str] = {
     "winding_temperature": "steady mean winding temperature of the repeated cycle, with the resistance following "
     "it (0 if not known; infinite: thermal runaway)",
     "resistance_hot": "winding resistance at winding_temperature (0 if not known)",
-    "current_limited_time": "servo drive: time per move at the current limit (0 for the voltage drive)",
+    "current_limited_time": "servo drive: time per move at the current limit, the longest of its directions or a "
+                            "cycle's moves (0 for the voltage drive)",
     "winding_resistance": "the winding resistance the move was solved at: with a dwell, R at the temperature the "
     "cycle's own heat gives the winding (at most the max winding temperature; 155 degC where the datasheet gives "
     "none), iterated to 0.01 K; a fixed [duty] winding_temperature's; R_25 for a single move (docs/drives.md)",
