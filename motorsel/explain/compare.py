@@ -22,14 +22,14 @@ from typing import Any
 
 import numpy as np
 
-from motorsel.core import axis_profile, inductance
+from motorsel.core import axis_profile
 from motorsel.core import engine as eng
-from motorsel.core.candidates import build
 from motorsel.core.catalog_arrays import CatalogArrays
 from motorsel.core.cycle import legs
 from motorsel.core.engine_axis import SolvedMove, solved_moves
 from motorsel.core.moves import bangbang, profile_fit
 from motorsel.core.moves import profile as prof
+from motorsel.explain.curves import inductive_move
 
 PROFILES: tuple[tuple[str, prof.Profile], ...] = (
     ("trapezoid 1/3", prof.Profile(kind="trapezoid", accel_fraction=1.0 / 3.0)),
@@ -113,24 +113,18 @@ def _inductive_optimal(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineRe
     loaded solver the comparison uses otherwise neglects ``L``: on a strongly underdamped winding its plugging
     spike (121 A for the Allied Motion MF0150075_300V on ``pick_and_place``) stood beside the engine's 37.7 A.
     None where the engine used the paper's move (no ``L``, or below the share that solves it)."""
-    if not eng.uses_paper_engine(spec) or res.gear_ratio[0] <= 0.0:
+    lm = inductive_move(spec, one, res) if eng.uses_paper_engine(spec) else None
+    if lm is None:
         return None
-    c = build(spec, one, eng.resistance_factor(res, one)).params
-    if not len(c) or c.inductance[0] <= 0.0:
-        return None
-    ratio, rho = res.gear_ratio[:1], res.rho[:1]
-    sol = inductance.solve(c, ratio, rho, spec.move_time, spec.distance, spec)
-    if not sol.feasible[0]:
-        return None
-    kt = float(c.stall_torque[0] * c.resistance[0] / c.nominal_voltage[0])  # the engine's k_t = Q_mo R / V_n
+    kt = lm["k_t"]  # the engine's k_t = Q_mo R / V_n
     vals = {
-        "voltage": float(sol.voltage[0]),
-        "peak_current": float(sol.peak_current[0]),
-        "peak_torque": kt * float(sol.peak_current[0]),
-        "rms_torque": kt * float(sol.rms_current[0]),
-        "peak_speed": float(sol.peak_speed[0]),
-        "energy_drawn": float(sol.energy_drawn[0]),
-        "copper_loss": float(sol.copper_loss[0]),
+        "voltage": lm["voltage"],
+        "peak_current": lm["peak_current"],
+        "peak_torque": kt * lm["peak_current"],
+        "rms_torque": kt * lm["rms_current"],
+        "peak_speed": lm["peak_speed"],
+        "energy_drawn": lm["energy_drawn"],
+        "copper_loss": lm["copper_loss"],
     }
     return {k: (v if math.isfinite(v) else None) for k, v in vals.items()}
 

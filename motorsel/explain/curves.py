@@ -39,6 +39,12 @@ def inductive_move(spec: eng.MoveSpec, one: CatalogArrays, res: eng.EngineResult
         "voltage": float(sol.voltage[0]),
         "switch_time": float(sol.switch_time[0]),
         "reverse_time": float(sol.reverse_time[0]),
+        # (the comparison's optimal column, motorsel.explain.compare)
+        "peak_current": float(sol.peak_current[0]),
+        "peak_speed": float(sol.peak_speed[0]),
+        "energy_drawn": float(sol.energy_drawn[0]),
+        "copper_loss": float(sol.copper_loss[0]),
+        "rms_current": float(sol.rms_current[0]),
     }
 
 
